@@ -1,0 +1,27 @@
+"""course_lib: the helper library of the two-link arm motion-planning course.
+
+Angles are radians everywhere; ``alpha`` is link 1 from the +x axis and ``beta`` is link 2
+turned clockwise from link 1 (see ``shared/design/api.md`` and the README).
+"""
+
+from .cspace import CSpace, build_cspace
+from .geometry import Circle, Rectangle, Workspace
+from .kinematics import Arm, UnreachableError
+from .result import PlanResult
+
+# planners: potential field and gradient descent
+# planners: wave-front
+
+__all__ = [
+    "Arm",
+    "UnreachableError",
+    "Circle",
+    "Rectangle",
+    "Workspace",
+    "CSpace",
+    "build_cspace",
+    "PlanResult",
+    # planners
+]
+
+__version__ = "0.1.0"
