@@ -57,6 +57,5 @@ def print_table(title: str, rows: list[Row]) -> None:
     print("| --- | ---: | --- | ---: | ---: | --- |")
     for r in rows:
         b = "" if r.baseline_s is None else f"{r.baseline_s * 1e3:,.2f}"
-        print(
-            f"| {r.workload} | {r.median_s * 1e3:,.2f} | {r.baseline} | {b} | {r.ratio} | {r.note} |"
-        )
+        cells = [r.workload, f"{r.median_s * 1e3:,.2f}", r.baseline, b, r.ratio, r.note]
+        print("| " + " | ".join(cells) + " |")

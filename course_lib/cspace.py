@@ -222,16 +222,33 @@ def build_cspace(arm: Arm, workspace: Workspace, resolution_deg: float = 1.0) ->
 
     occupied = np.ones((n, n), dtype=bool)
     rows = np.flatnonzero(~link1)
+    # Link 2 of row i can only reach an obstacle whose bounding circle is within l2 of the
+    # elbow; other (row, obstacle) pairs are skipped.
+    near = [
+        np.hypot(*(elbows - np.asarray(c)).T) <= arm.l2 + r
+        for c, r in (ob.bounding_circle for ob in workspace.obstacles)
+    ]
+    xmin, xmax, ymin, ymax = workspace.bounds
+    # alpha_i - beta_j = (i - j) d, so link 2's direction is a table look-up, not trig: row
+    # n - 1 - i of these windows over the reversed, doubled table holds (i - j) mod n, j = 0..
+    l2_cos, l2_sin = (
+        np.lib.stride_tricks.sliding_window_view(np.tile(arm.l2 * f(angles), 2)[::-1], n)
+        for f in (np.cos, np.sin)
+    )
     block = max(1, _CHUNK_CELLS // n)
     for start in range(0, rows.size, block):
         r = rows[start : start + block]
-        a = angles[r][:, None]
-        ab = a - angles[None, :]
-        tips = np.stack([np.cos(ab), np.sin(ab)], axis=-1)
-        tips *= arm.l2
-        elbow = elbows[r][:, None, :]
-        tips += elbow
-        occupied[r] = workspace.segment_collides(elbow, tips)
+        e = elbows[r][:, None, :]
+        tx = e[..., 0] + l2_cos[n - 1 - r]
+        ty = e[..., 1] + l2_sin[n - 1 - r]
+        # the elbow is inside the (convex) box, so link 2 is inside exactly when the tip is
+        occ = (tx < xmin) | (tx > xmax) | (ty < ymin) | (ty > ymax)
+        for ob, near_ob in zip(workspace.obstacles, near):
+            sub = np.flatnonzero(near_ob[r])
+            if sub.size == 0:
+                continue
+            occ[sub] |= ob.segment_hits(e[sub], np.stack([tx[sub], ty[sub]], axis=-1))
+        occupied[r] = occ
     return CSpace(
         occupied=occupied,
         alphas=angles,

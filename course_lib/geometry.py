@@ -112,8 +112,26 @@ class Circle:
         object.__setattr__(self, "radius", r)
 
     def segment_hits(self, p: ArrayLike, q: ArrayLike) -> NDArray[np.bool_]:
-        """True where the closed segment ``p``-``q`` touches the disc."""
-        return segment_point_distance(p, q, self.center) <= self.radius
+        """True where the closed segment ``p``-``q`` touches the disc.
+
+        The squared distance from the centre to the nearest point of the segment is compared
+        with ``radius**2`` (component arrays, no square roots: this is the hot loop of
+        ``build_cspace``).
+        """
+        p, q = _split(p, q)
+        px, py = p[..., 0], p[..., 1]
+        dx, dy = q[..., 0] - px, q[..., 1] - py
+        wx, wy = self.center[0] - px, self.center[1] - py
+        dd = dx * dx + dy * dy
+        t = np.clip((wx * dx + wy * dy) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
+        ex = wx - t * dx
+        ey = wy - t * dy
+        return ex * ex + ey * ey <= self.radius * self.radius
+
+    @property
+    def bounding_circle(self) -> tuple[tuple[float, float], float]:
+        """Centre and radius of a circle containing the obstacle."""
+        return self.center, self.radius
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """True where a point lies in the closed disc."""
@@ -170,6 +188,12 @@ class Rectangle:
             ok &= moving | ((s >= a) & (s <= b))
         return ok & (lo <= hi)
 
+    @property
+    def bounding_circle(self) -> tuple[tuple[float, float], float]:
+        """Centre and radius of a circle containing the obstacle."""
+        cx, cy = (self.xmin + self.xmax) / 2, (self.ymin + self.ymax) / 2
+        return (cx, cy), math.hypot(self.xmax - cx, self.ymax - cy) * (1 + 1e-12)
+
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """True where a point lies in the closed rectangle."""
         pts = np.asarray(points, dtype=float)
@@ -177,7 +201,7 @@ class Rectangle:
         return (x >= self.xmin) & (x <= self.xmax) & (y >= self.ymin) & (y <= self.ymax)
 
 
-Obstacle = Union[Circle, Rectangle]
+Obstacle = Union[Circle, Rectangle]  # noqa: UP007 (a runtime alias; X | Y needs 3.10 types)
 
 
 @dataclass(frozen=True)

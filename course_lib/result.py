@@ -42,4 +42,5 @@ class PlanResult:
         return self.status == "reached"
 
     def __repr__(self) -> str:
-        return f"PlanResult(status={self.status!r}, steps={len(self.path) - 1}, iterations={self.iterations})"
+        steps = len(self.path) - 1
+        return f"PlanResult(status={self.status!r}, steps={steps}, iterations={self.iterations})"

@@ -1,0 +1,100 @@
+"""Segment tests against obstacles and walls, checked by dense sampling along each segment."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from course_lib import Circle, Rectangle, Workspace
+from course_lib.geometry import segment_in_box, segment_point_distance
+
+pt = st.tuples(st.floats(-20, 120), st.floats(-20, 120))
+
+
+def sampled_distance(p, q, c, n=20001):
+    t = np.linspace(0, 1, n)[:, None]
+    pts = np.asarray(p) + t * (np.asarray(q) - np.asarray(p))
+    return np.min(np.hypot(pts[:, 0] - c[0], pts[:, 1] - c[1]))
+
+
+@given(pt, pt, pt)
+def test_point_distance_matches_dense_sampling(p, q, c):
+    exact = float(segment_point_distance(p, q, c))
+    sampled = sampled_distance(p, q, c)
+    seg_len = np.hypot(q[0] - p[0], q[1] - p[1])
+    assert exact <= sampled + 1e-9
+    assert sampled - exact <= seg_len / 20000 + 1e-9
+
+
+@given(pt, pt, pt, st.floats(0.5, 30))
+def test_circle_hit_agrees_with_sampling_away_from_tangency(p, q, c, r):
+    d = sampled_distance(p, q, c)
+    seg_len = np.hypot(q[0] - p[0], q[1] - p[1])
+    if abs(d - r) > seg_len / 10000 + 1e-6:  # not within sampling error of tangent
+        assert bool(Circle(c, r).segment_hits(p, q)) == (d <= r)
+
+
+@given(pt, pt, st.floats(0, 100), st.floats(0, 40), st.floats(0, 100), st.floats(0, 40))
+def test_rectangle_hit_agrees_with_sampling(p, q, x0, w, y0, h):
+    rect = Rectangle(x0, x0 + w, y0, y0 + h)
+    t = np.linspace(0, 1, 20001)[:, None]
+    pts = np.asarray(p) + t * (np.asarray(q) - np.asarray(p))
+    sampled = bool(np.any(rect.contains(pts)))
+    exact = bool(rect.segment_hits(p, q))
+    if sampled:
+        assert exact  # sampling can only miss a hit, never invent one
+    elif exact:
+        # a hit sampling missed must be a graze: the segment passes within one sample step
+        step = np.hypot(q[0] - p[0], q[1] - p[1]) / 20000
+        gx = np.maximum(np.maximum(rect.xmin - pts[:, 0], pts[:, 0] - rect.xmax), 0)
+        gy = np.maximum(np.maximum(rect.ymin - pts[:, 1], pts[:, 1] - rect.ymax), 0)
+        assert np.min(np.hypot(gx, gy)) <= step + 1e-9
+
+
+def test_touching_is_a_collision():
+    assert Circle((50, 50), 10).segment_hits([0, 60], [100, 60])  # tangent
+    assert Rectangle(10, 20, 10, 20).segment_hits([20, 0], [20, 5]) == np.False_
+    assert Rectangle(10, 20, 10, 20).segment_hits([20, 0], [20, 10])  # ends on a corner
+    assert Rectangle(10, 20, 10, 20).segment_hits([0, 20], [30, 20])  # runs along an edge
+    assert not Circle((50, 50), 10).segment_hits([0, 60.001], [100, 60.001])
+
+
+def test_degenerate_segments_and_shapes():
+    assert Circle((0, 0), 0).segment_hits([-1, 0], [1, 0])  # a point obstacle on the segment
+    assert Rectangle(1, 1, 1, 1).segment_hits([0, 0], [2, 2])  # a point rectangle on it
+    assert Circle((5, 5), 1).segment_hits([5, 5], [5, 5])  # a point segment inside
+    assert not Rectangle(1, 2, 1, 2).segment_hits([3, 3], [3, 3])
+
+
+def test_box_is_closed():
+    box = (0, 100, 0, 100)
+    assert segment_in_box([0, 0], [100, 100], box)
+    assert segment_in_box([0, 0], [0, 100], box)  # along a wall
+    assert not segment_in_box([50, 50], [100.0001, 50], box)
+    assert not segment_in_box([-1e-9, 50], [50, 50], box)
+
+
+def test_broadcasting_shapes():
+    ws = Workspace(obstacles=[Circle((40, 55), 8), Rectangle(70, 80, 70, 80)])
+    p = np.zeros((4, 1, 2)) + 50
+    q = np.random.default_rng(0).uniform(0, 100, (4, 5, 2))
+    assert ws.segment_collides(p, q).shape == (4, 5)
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: Circle((0, 0), -1), "radius"),
+        (lambda: Circle((0, float("nan")), 1), "center"),
+        (lambda: Circle((0, 0, 0), 1), "center"),
+        (lambda: Rectangle(5, 4, 0, 1), "xmin"),
+        (lambda: Rectangle(0, 1, 5, 4), "ymin"),
+        (lambda: Rectangle(0, float("inf"), 0, 1), "xmax"),
+        (lambda: Workspace(bounds=(0, 0, 0, 1)), "bounds"),
+        (lambda: Workspace(bounds=(0, 1, 0)), "bounds"),
+        (lambda: Workspace(obstacles=["rock"]), "obstacles"),
+    ],
+)
+def test_invalid_shapes_name_the_value(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
