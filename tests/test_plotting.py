@@ -1,0 +1,289 @@
+"""The drawers: what they draw matches the geometry and the kinematics exactly."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib import animation, patches  # noqa: E402
+from matplotlib.artist import Artist  # noqa: E402
+
+from course_lib import Arm, Circle, CSpace, Rectangle, Workspace, build_cspace  # noqa: E402
+from course_lib import plotting as P  # noqa: E402
+
+ARM = Arm(35, 35, base=(50, 10))
+WS = Workspace(obstacles=[Circle((40, 55), 8), Rectangle(70, 80, 60, 90)])
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+@pytest.fixture(scope="module")
+def cspace() -> CSpace:
+    return build_cspace(ARM, WS, resolution_deg=6)
+
+
+def _ax(projection=None):
+    fig = plt.figure()
+    return fig.add_subplot(projection=projection)
+
+
+def _bowl(cs: CSpace) -> np.ndarray:
+    a, b = np.meshgrid(cs.alphas, cs.betas, indexing="ij")
+    z = 0.5 * ((a - 2.0) ** 2 + (b - 1.0) ** 2)
+    return np.where(cs.occupied, np.inf, z)
+
+
+def _all_artists(drawn) -> bool:
+    return isinstance(drawn, list) and len(drawn) > 0 and all(isinstance(a, Artist) for a in drawn)
+
+
+# --------------------------------------------------------------------------- workspace
+
+
+def test_workspace_patches_are_the_geometry():
+    ax = _ax()
+    drawn = P.draw_workspace(WS, ax=ax, arm=ARM, start=(20, 70), goal=(60, 40))
+    assert _all_artists(drawn)
+    discs = [a for a in drawn if isinstance(a, patches.Circle)]
+    assert len(discs) == 1
+    assert discs[0].center == (40.0, 55.0) and discs[0].radius == 8.0
+    rects = [a for a in drawn if isinstance(a, patches.Rectangle)]
+    walls, box = rects  # the wall outline first, then the obstacle
+    assert walls.get_xy() == (0.0, 0.0) and (walls.get_width(), walls.get_height()) == (100, 100)
+    assert not walls.get_fill()
+    assert box.get_xy() == (70.0, 60.0) and (box.get_width(), box.get_height()) == (10, 30)
+    assert ax.get_aspect() == 1.0
+    lo, hi = ax.get_xlim()
+    assert lo < 0 and hi > 100
+    assert "x" in ax.get_xlabel() and "y" in ax.get_ylabel()
+    assert ax.get_legend() is not None
+
+
+def test_workspace_markers():
+    ax = _ax()
+    P.draw_workspace(WS, ax=ax, arm=ARM, start=(20, 70), goal=(60, 40))
+    by_label = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert by_label["base"].get_xydata().tolist() == [[50.0, 10.0]]
+    assert by_label["start"].get_xydata().tolist() == [[20.0, 70.0]]
+    assert by_label["goal"].get_xydata().tolist() == [[60.0, 40.0]]
+
+
+# --------------------------------------------------------------------------- arm
+
+
+def test_draw_arm_vertices_are_forward_kinematics():
+    q = np.array([1.1, 0.7])
+    (line,) = P.draw_arm(ARM, q, ax=_ax())
+    elbow, tip = ARM.forward(*q)
+    np.testing.assert_allclose(line.get_xydata(), [ARM.base, elbow, tip])
+
+
+def test_draw_arm_path_fades_older_poses_lighter():
+    qs = np.column_stack([np.linspace(0.3, 2.0, 5), np.linspace(0.1, 1.0, 5)])
+    lines = P.draw_arm(ARM, qs, ax=_ax())
+    assert len(lines) == 5
+    elbows, tips = ARM.forward(qs[:, 0], qs[:, 1])
+    for line, e, t in zip(lines, elbows, tips, strict=True):
+        np.testing.assert_allclose(line.get_xydata(), [ARM.base, e, t])
+    alphas = [ln.get_alpha() for ln in lines]
+    assert alphas == sorted(alphas) and alphas[0] < alphas[-1] == 1.0
+    flat = P.draw_arm(ARM, qs, ax=_ax(), fade=False)
+    assert {ln.get_alpha() for ln in flat} == {1.0}
+
+
+def test_draw_arm_rejects_bad_shape():
+    with pytest.raises(ValueError, match="shape"):
+        P.draw_arm(ARM, [1.0, 2.0, 3.0], ax=_ax())
+
+
+# --------------------------------------------------------------------------- C-space
+
+
+def test_draw_cspace_image_is_the_transposed_grid(cspace):
+    ax = _ax()
+    drawn = P.draw_cspace(cspace, ax=ax)
+    assert _all_artists(drawn)
+    im = drawn[0]
+    np.testing.assert_array_equal(np.asarray(im.get_array()), cspace.occupied.T)
+    assert im.origin == "lower"
+    assert tuple(im.get_extent()) == cspace.extent_deg
+    assert "deg" in ax.get_xlabel() and "deg" in ax.get_ylabel()
+    assert "alpha" in ax.get_xlabel() and "beta" in ax.get_ylabel()
+    assert list(ax.get_xticks()) == [0, 90, 180, 270, 360]
+    # the course's colours: free purple, occupied yellow
+    assert matplotlib.colors.to_hex(im.cmap(im.norm(0))) == P.FREE_COLOR
+    assert matplotlib.colors.to_hex(im.cmap(im.norm(1))) == P.OCCUPIED_COLOR
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts == ["free", "occupied"]
+
+
+def test_draw_cspace_colours_hold_when_all_free():
+    cs = CSpace.from_occupancy(np.zeros((8, 8), dtype=bool))
+    im = P.draw_cspace(cs, ax=_ax())[0]
+    assert matplotlib.colors.to_hex(im.cmap(im.norm(0))) == P.FREE_COLOR
+
+
+# --------------------------------------------------------------------------- field
+
+
+def test_draw_field_contour_and_surface(cspace):
+    z = _bowl(cspace)
+    ax = _ax()
+    drawn = P.draw_field(z, cspace, ax=ax)
+    assert _all_artists(drawn)
+    assert "deg" in ax.get_xlabel() and "deg" in ax.get_ylabel()
+    assert len(ax.figure.axes) == 2  # the colour bar
+    ax3 = _ax("3d")
+    surf = P.draw_field(z, cspace, kind="surface", ax=ax3)
+    assert _all_artists(surf)
+    assert ax3.get_zlabel() == "potential"
+    assert "deg" in ax3.get_xlabel()
+
+
+def test_draw_field_clips_inf_and_huge_values(cspace):
+    z = _bowl(cspace)
+    z[~cspace.occupied] += np.where(np.arange((~cspace.occupied).sum()) % 50 == 0, 1e12, 0)
+    ax3 = _ax("3d")
+    P.draw_field(z, cspace, kind="surface", ax=ax3, clip=3.0)
+    assert ax3.get_zlim()[1] == pytest.approx(3.0)
+    clipped, top = P.clip_potential(z)
+    assert np.isfinite(clipped).all() and clipped.max() == top < 1e12
+
+
+def test_draw_field_surface_needs_3d_axes_and_makes_one(cspace):
+    with pytest.raises(ValueError, match="3-D"):
+        P.draw_field(_bowl(cspace), cspace, kind="surface", ax=_ax())
+    before = len(plt.get_fignums())
+    surf = P.draw_field(_bowl(cspace), cspace, kind="surface")
+    assert surf[0].axes.name == "3d"
+    assert len(plt.get_fignums()) == before + 1
+
+
+def test_draw_field_surface_is_downsampled():
+    cs = CSpace.from_occupancy(np.zeros((360, 360), dtype=bool))
+    surf = P.draw_field(_bowl(cs), cs, kind="surface", ax=_ax("3d"))[0]
+    assert len(surf.get_paths()) <= 64 * 64
+
+
+def test_draw_field_rejects_wrong_shape(cspace):
+    with pytest.raises(ValueError, match="shape"):
+        P.draw_field(np.zeros((3, 3)), cspace, ax=_ax())
+
+
+# --------------------------------------------------------------------------- wave-front
+
+
+def test_draw_wavefront_layers(cspace):
+    occ = cspace.occupied
+    grid = np.where(occ, 1, 2 + np.add.outer(np.arange(cspace.n), np.arange(cspace.n)))
+    grid[:5, :5][~occ[:5, :5]] = 0  # some unreached free cells
+    ax = _ax()
+    drawn = P.draw_wavefront(grid, cspace, ax=ax)
+    assert _all_artists(drawn)
+    bg, wave = drawn[:2]
+    w = wave.get_array()
+    np.testing.assert_array_equal(w.mask, (grid < 2).T)
+    np.testing.assert_array_equal(w.compressed(), grid.T[grid.T >= 2])
+    np.testing.assert_array_equal(np.asarray(bg.get_array()), (grid == 1).T)
+    assert "deg" in ax.get_xlabel()
+    cbar_ax = drawn[2]
+    assert "wave value" in cbar_ax.get_ylabel()
+    # obstacles, unreached and the lowest wave value all look different
+    obstacle = bg.cmap(bg.norm(1))
+    unreached = bg.cmap(bg.norm(0))
+    goal = wave.cmap(wave.norm(2))
+    assert len({obstacle, unreached, goal}) == 3
+
+
+# --------------------------------------------------------------------------- paths
+
+
+def test_draw_path_breaks_where_it_wraps():
+    # alpha wraps 355 -> 5 deg, then beta wraps 2 -> -4 (= 356) deg
+    path = np.radians([[340, 20], [355, 12], [5, 6], [20, 2], [30, -4], [40, -10]])
+    ax = _ax()
+    line, start, end = P.draw_path(path, ax=ax)
+    x, y = line.get_xdata(), line.get_ydata()
+    gaps = np.flatnonzero(np.isnan(x))
+    assert len(gaps) == 2 and np.isnan(y[gaps]).all()
+    finite = np.column_stack([x, y])[~np.isnan(x)]
+    np.testing.assert_allclose(finite, np.mod(np.degrees(path), 360))
+    pieces = np.split(np.column_stack([x, y]), gaps)
+    for piece in pieces:
+        piece = piece[~np.isnan(piece[:, 0])]
+        assert np.all(np.abs(np.diff(piece, axis=0)) <= 180)
+    assert start.get_xydata().tolist() == [[340.0, 20.0]]
+    assert "deg" in ax.get_xlabel() and "deg" in ax.get_ylabel()
+
+
+def test_draw_path_without_wrap_has_no_break():
+    path = np.radians([[10, 10], [20, 30], [40, 50]])
+    (line, *_) = P.draw_path(path, ax=_ax())
+    assert not np.isnan(line.get_xdata()).any()
+    np.testing.assert_allclose(line.get_xydata(), np.degrees(path))
+
+
+def test_draw_path_workspace_trace_is_the_tip():
+    path = np.column_stack([np.linspace(0.5, 2.5, 40), np.full(40, 0.4)])
+    drawn = P.draw_path_workspace(ARM, path, ax=_ax(), poses=4)
+    assert _all_artists(drawn)
+    _, tips = ARM.forward(path[:, 0], path[:, 1])
+    np.testing.assert_allclose(drawn[0].get_xydata(), tips)
+    arms = drawn[1:]
+    assert len(arms) == 4
+    np.testing.assert_allclose(arms[0].get_xydata()[-1], tips[0])
+    np.testing.assert_allclose(arms[-1].get_xydata()[-1], tips[-1])
+
+
+def test_animate_path_subsamples_and_closes_its_figure():
+    before = set(plt.get_fignums())
+    path = np.column_stack([np.linspace(0.5, 2.5, 500), np.full(500, 0.4)])
+    anim = P.animate_path(ARM, WS, path, max_frames=10)
+    assert isinstance(anim, animation.FuncAnimation)
+    assert set(plt.get_fignums()) == before  # closed: not shown again as a still
+    frames = list(anim.new_frame_seq())
+    assert len(frames) == 10
+    html = anim.to_jshtml()
+    assert "<script" in html
+    # a short path gives one frame per pose
+    short = P.animate_path(ARM, WS, path[:3])
+    assert len(list(short.new_frame_seq())) == 3
+    short.to_jshtml()
+
+
+# --------------------------------------------------------------------------- axes handling
+
+
+@pytest.mark.parametrize(
+    "draw",
+    [
+        lambda ax, cs: P.draw_workspace(WS, ax=ax, arm=ARM),
+        lambda ax, cs: P.draw_obstacles(WS, ax=ax),
+        lambda ax, cs: P.draw_arm(ARM, [1.0, 0.5], ax=ax),
+        lambda ax, cs: P.draw_cspace(cs, ax=ax),
+        lambda ax, cs: P.draw_field(_bowl(cs), cs, ax=ax),
+        lambda ax, cs: P.draw_wavefront(np.where(cs.occupied, 1, 2), cs, ax=ax),
+        lambda ax, cs: P.draw_path(np.radians([[10, 10], [50, 60]]), ax=ax),
+        lambda ax, cs: P.draw_path_workspace(ARM, np.radians([[10, 10], [50, 60]]), ax=ax),
+    ],
+)
+def test_no_new_figure_when_ax_is_given(draw, cspace):
+    ax = _ax()
+    before = plt.get_fignums()
+    drawn = draw(ax, cspace)
+    assert _all_artists(drawn)
+    assert plt.get_fignums() == before
+
+
+def test_new_figure_only_without_ax(cspace):
+    before = len(plt.get_fignums())
+    P.draw_cspace(cspace)
+    assert len(plt.get_fignums()) == before + 1
