@@ -10,7 +10,7 @@ from .kinematics import Arm, UnreachableError
 from .result import PlanResult
 
 # planners: potential field and gradient descent
-# planners: wave-front
+from .wavefront import check_path, wavefront, wavefront_path
 
 __all__ = [
     "Arm",
@@ -22,6 +22,9 @@ __all__ = [
     "build_cspace",
     "PlanResult",
     # planners
+    "wavefront",
+    "wavefront_path",
+    "check_path",
 ]
 
 __version__ = "0.1.0"

@@ -1,0 +1,167 @@
+"""Wave-front labelling, path extraction and dense path checking.
+
+Baselines, measured in the same run:
+
+- ``scipy.sparse.csgraph.breadth_first_order`` (compiled BFS) on the same graph: the free
+  cells with their Moore edges. The sparse matrix is built *outside* the timed region, so
+  scipy is timed on the search alone while ``wavefront`` is timed end to end (input checks,
+  labels, output array). scipy returns the visiting order only, not the wave values.
+- A plain Python ``collections.deque`` BFS over nested lists, the version a student writes.
+- For ``check_path``: one ``collides`` call per segment in a Python loop.
+
+``wavefront`` caches its neighbour table per grid size, so the medians are warm calls; the
+"cold" row clears that cache inside the timed region.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+from _timing import Row, median_time
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import breadth_first_order
+
+from course_lib import Arm, Circle, Workspace, build_cspace
+from course_lib.cspace import collides
+from course_lib.wavefront import (
+    _cached_table,
+    _neighbour_table,
+    check_path,
+    wavefront,
+    wavefront_path,
+)
+
+ARM = Arm(35, 35, base=(50, 10))
+WORKSPACE = Workspace(obstacles=[Circle((40, 55), 8)])
+START = np.array(ARM.inverse(20, 70, elbow="up"))
+GOAL = np.array(ARM.inverse(60, 40, elbow="up"))
+
+
+def _sparse_graph(cs) -> csr_matrix:
+    n = cs.n
+    table = _neighbour_table(n, False)
+    occ = np.append(cs.occupied.ravel(), True)
+    src = np.repeat(np.arange(n * n), 8)
+    dst = table.ravel()
+    keep = ~occ[src] & ~occ[dst]
+    data = np.ones(int(keep.sum()), dtype=np.int8)
+    return csr_matrix((data, (src[keep], dst[keep])), shape=(n * n, n * n))
+
+
+def _deque_bfs(occ: list[list[bool]], goal: tuple[int, int]) -> list[list[int]]:
+    n = len(occ)
+    lab = [[1 if c else 0 for c in row] for row in occ]
+    lab[goal[0]][goal[1]] = 2
+    queue = deque([goal])
+    steps = [(a, b) for a in (-1, 0, 1) for b in (-1, 0, 1) if a or b]
+    while queue:
+        i, j = queue.popleft()
+        v = lab[i][j] + 1
+        for a, b in steps:
+            p, q = i + a, j + b
+            if 0 <= p < n and 0 <= q < n and lab[p][q] == 0:
+                lab[p][q] = v
+                queue.append((p, q))
+    return lab
+
+
+def _check_path_loop(path: np.ndarray, max_step_deg: float) -> int | None:
+    for k, (a, b) in enumerate(zip(path[:-1], path[1:])):
+        d = b - a
+        d = np.where(np.abs(d) > np.pi, (d + np.pi) % (2 * np.pi) - np.pi, d)
+        m = max(1, int(np.ceil(np.degrees(np.max(np.abs(d))) / max_step_deg)))
+        q = a + np.linspace(0.0, 1.0, m + 1)[:, None] * d
+        if collides(ARM, WORKSPACE, q[:, 0], q[:, 1]).any():
+            return k
+    return None
+
+
+def run() -> tuple[str, list[Row]]:
+    rows: list[Row] = []
+    for res in (2.0, 1.0, 0.5):
+        cs = build_cspace(ARM, WORKSPACE, resolution_deg=res)
+        n = cs.n
+        gi, gj = (int(k) for k in cs.cell_of(GOAL))
+        graph = _sparse_graph(cs)  # outside the timed region
+        labels = wavefront(cs, GOAL)
+        order = breadth_first_order(graph, gi * n + gj, directed=True, return_predecessors=False)
+        assert order.size == int(np.sum(labels >= 2))  # the same graph, the same reached set
+        t = median_time(lambda cs=cs: wavefront(cs, GOAL), repeat=21)
+        t_scipy = median_time(
+            lambda g=graph, s=gi * n + gj: breadth_first_order(
+                g, s, directed=True, return_predecessors=False
+            ),
+            repeat=21,
+        )
+        note = f"{n}x{n}, {int(labels.max()) - 2} rings; scipy/ours = {t_scipy / t:.2f}"
+        rows.append(Row(f"wavefront {res:g} deg", t, "scipy BFS (order only)", t_scipy, note))
+        occ = cs.occupied.tolist()
+        assert _deque_bfs(occ, (gi, gj)) == labels.tolist()
+        t_naive = median_time(lambda o=occ, g=(gi, gj): _deque_bfs(o, g), repeat=3)
+        rows.append(Row(f"wavefront {res:g} deg", t, "deque BFS (Python)", t_naive))
+
+    cs = build_cspace(ARM, WORKSPACE, resolution_deg=1.0)
+    t_warm = median_time(lambda: wavefront(cs, GOAL), repeat=21)
+
+    def cold() -> None:
+        _cached_table.cache_clear()
+        wavefront(cs, GOAL)
+
+    rows.append(
+        Row("wavefront 1 deg, cold", median_time(cold), "warm call", t_warm, "builds the table")
+    )
+    rows.append(
+        Row(
+            "wavefront 1 deg, wrap=True",
+            median_time(lambda: wavefront(cs, GOAL, wrap=True), repeat=21),
+            "wrap=False",
+            t_warm,
+        )
+    )
+    rows.append(
+        Row(
+            "wavefront 1 deg, corner_cutting=False",
+            median_time(lambda: wavefront(cs, GOAL, corner_cutting=False), repeat=21),
+            "corner_cutting=True",
+            t_warm,
+            "masks blocked diagonals per call",
+        )
+    )
+
+    result = wavefront_path(cs, START, GOAL)
+    t_path = median_time(lambda: wavefront_path(cs, START, GOAL), repeat=21)
+    rows.append(
+        Row(
+            "wavefront_path 1 deg",
+            t_path,
+            "wavefront alone",
+            t_warm,
+            f"{result.status}, {result.iterations} steps",
+        )
+    )
+
+    path = result.path
+    hit = check_path(ARM, WORKSPACE, path)
+    assert hit == _check_path_loop(path, 0.25)
+    checks = int(
+        np.sum(np.maximum(1, np.ceil(np.degrees(np.max(np.abs(np.diff(path, axis=0)), 1)) / 0.25)))
+        + len(path)
+        - 1
+    )
+    rows.append(
+        Row(
+            "check_path, that path, 0.25 deg",
+            median_time(lambda: check_path(ARM, WORKSPACE, path)),
+            "collides per segment",
+            median_time(lambda: _check_path_loop(path, 0.25)),
+            f"{len(path) - 1} segments, {checks} configurations, first hit: {hit}",
+        )
+    )
+    return "wave-front planner (Arm(35, 35), one disc, PATH_1 start/goal)", rows
+
+
+if __name__ == "__main__":
+    from _timing import print_table
+
+    print_table(*run())

@@ -1,0 +1,342 @@
+"""Wave-front labels, wave-front paths and the dense path re-check.
+
+The labels are compared with a slow, obviously-correct deque BFS written here; the paths
+and ``check_path`` are checked through properties and hand-made cases, never against
+numbers produced by the code under test.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from course_lib import Arm, Circle, CSpace, Rectangle, Workspace, build_cspace
+from course_lib.cspace import collides
+from course_lib.wavefront import check_path, wavefront, wavefront_path
+
+MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
+
+
+def reference_labels(
+    occ: np.ndarray, goal: tuple[int, int], wrap: bool, corner_cutting: bool
+) -> np.ndarray:
+    """Plain breadth-first search from the goal, one cell at a time."""
+    n = occ.shape[0]
+    lab = np.where(occ, 1, 0)
+    lab[goal] = 2
+    queue = deque([goal])
+    while queue:
+        i, j = queue.popleft()
+        for di, dj in MOORE:
+            a, b = i + di, j + dj
+            if wrap:
+                a, b = a % n, b % n
+            elif not (0 <= a < n and 0 <= b < n):
+                continue
+            if not corner_cutting and di and dj and occ[a, j] and occ[i, b]:
+                continue  # the two orthogonal cells are (i + di, j) and (i, j + dj)
+            if lab[a, b] == 0:
+                lab[a, b] = lab[i, j] + 1
+                queue.append((a, b))
+    return lab
+
+
+def step_of(c0: tuple[int, int], c1: tuple[int, int], n: int, wrap: bool) -> tuple[int, int]:
+    di, dj = c1[0] - c0[0], c1[1] - c0[1]
+    if wrap:
+        di = (di + 1) % n - 1
+        dj = (dj + 1) % n - 1
+    return di, dj
+
+
+def cells_of(cs: CSpace, path: np.ndarray) -> list[tuple[int, int]]:
+    i, j = cs.cell_of(path)
+    return list(zip(i.tolist(), j.tolist()))
+
+
+def random_grid(n: int, density: float, seed: int) -> tuple[np.ndarray, tuple[int, int]]:
+    rng = np.random.default_rng(seed)
+    occ = rng.random((n, n)) < density
+    goal = (int(rng.integers(n)), int(rng.integers(n)))
+    occ[goal] = False
+    return occ, goal
+
+
+grids = st.tuples(
+    st.integers(3, 30),
+    st.floats(0.0, 0.75),
+    st.integers(0, 2**32 - 1),
+    st.booleans(),
+    st.booleans(),
+)
+
+
+@settings(max_examples=120, deadline=None)
+@given(grids)
+def test_labels_match_a_deque_bfs(grid):
+    n, density, seed, wrap, corner_cutting = grid
+    occ, goal = random_grid(n, density, seed)
+    cs = CSpace.from_occupancy(occ)
+    before = cs.occupied.copy()
+    lab = wavefront(cs, cs.q_of(*goal), wrap=wrap, corner_cutting=corner_cutting)
+    np.testing.assert_array_equal(lab, reference_labels(occ, goal, wrap, corner_cutting))
+    np.testing.assert_array_equal(cs.occupied, before)
+    assert lab.shape == (n, n) and np.issubdtype(lab.dtype, np.integer)
+    assert lab[goal] == 2
+    assert np.all(lab[occ] == 1)
+    assert np.all(lab[~occ] != 1)
+
+
+@settings(max_examples=60, deadline=None)
+@given(grids)
+def test_every_reached_cell_has_a_neighbour_one_lower(grid):
+    n, density, seed, wrap, corner_cutting = grid
+    occ, goal = random_grid(n, density, seed)
+    cs = CSpace.from_occupancy(occ)
+    lab = wavefront(cs, cs.q_of(*goal), wrap=wrap, corner_cutting=corner_cutting)
+    for i, j in zip(*np.nonzero(lab > 2)):
+        lower = []
+        for di, dj in MOORE:
+            a, b = i + di, j + dj
+            if wrap:
+                a, b = a % n, b % n
+            elif not (0 <= a < n and 0 <= b < n):
+                continue
+            if not corner_cutting and di and dj and occ[a, j] and occ[i, b]:
+                continue
+            lower.append(lab[a, b] == lab[i, j] - 1)
+            if not occ[a, b]:  # a free neighbour is reached too, at most one value away
+                assert lab[a, b] >= 2 and abs(lab[a, b] - lab[i, j]) <= 1
+        assert any(lower), (i, j)
+
+
+def assert_valid_path(cs, lab, res, start, goal, wrap, corner_cutting):
+    occ = cs.occupied
+    n = cs.n
+    cells = cells_of(cs, res.path)
+    assert res.path.shape == (len(cells), 2)
+    assert res.status == "reached" and res.reached
+    assert cells[0] == start and cells[-1] == goal
+    np.testing.assert_allclose(res.path[0], cs.q_of(*start))
+    assert res.iterations == len(cells) - 1 == lab[start] - 2
+    assert np.all((res.path >= 0) & (res.path < 2 * np.pi))
+    for c0, c1 in zip(cells, cells[1:]):
+        di, dj = step_of(c0, c1, n, wrap)
+        assert (di, dj) in MOORE, (c0, c1)
+        assert lab[c1] == lab[c0] - 1
+        assert not occ[c1]
+        if not corner_cutting and di and dj:
+            assert not (occ[(c0[0] + di) % n, c0[1]] and occ[c0[0], (c0[1] + dj) % n])
+
+
+@settings(max_examples=60, deadline=None)
+@given(grids, st.integers(0, 2**32 - 1))
+def test_paths_descend_one_value_per_moore_step(grid, pick):
+    n, density, seed, wrap, corner_cutting = grid
+    occ, goal = random_grid(n, density, seed)
+    cs = CSpace.from_occupancy(occ)
+    lab = reference_labels(occ, goal, wrap, corner_cutting)
+    reached = np.argwhere(lab >= 2)
+    rng = np.random.default_rng(pick)
+    for start in reached[rng.permutation(len(reached))[:8]]:
+        start = tuple(int(k) for k in start)
+        res = wavefront_path(
+            cs, cs.q_of(*start), cs.q_of(*goal), wrap=wrap, corner_cutting=corner_cutting
+        )
+        assert_valid_path(cs, lab, res, start, goal, wrap, corner_cutting)
+    for start in np.argwhere(lab == 0)[:3]:
+        res = wavefront_path(
+            cs, cs.q_of(*start), cs.q_of(*goal), wrap=wrap, corner_cutting=corner_cutting
+        )
+        assert res.status == "unreachable" and not res.reached
+        assert res.iterations == 0
+        np.testing.assert_allclose(res.path, cs.q_of(*start)[None])
+
+
+def test_orphan_start_is_unreachable():
+    occ = np.zeros((7, 7), dtype=bool)
+    occ[2:5, 2:5] = True
+    occ[3, 3] = False  # a free cell walled in on all eight sides
+    cs = CSpace.from_occupancy(occ)
+    for wrap in (False, True):
+        lab = wavefront(cs, cs.q_of(0, 0), wrap=wrap)
+        assert lab[3, 3] == 0
+        res = wavefront_path(cs, cs.q_of(3, 3), cs.q_of(0, 0), wrap=wrap)
+        assert res.status == "unreachable"
+        assert res.path.shape == (1, 2) and res.iterations == 0
+
+
+def test_corner_cutting_applies_to_the_wave_and_the_path():
+    # the start (0, 0) touches the rest only through a diagonal between two obstacles
+    occ = np.array([[0, 1, 0], [1, 0, 0], [0, 0, 0]], dtype=bool)
+    cs = CSpace.from_occupancy(occ)
+    start, goal = cs.q_of(0, 0), cs.q_of(2, 2)
+    assert wavefront(cs, goal)[0, 0] == 4
+    assert wavefront(cs, goal, corner_cutting=False)[0, 0] == 0
+    assert wavefront_path(cs, start, goal).iterations == 2
+    assert wavefront_path(cs, start, goal, corner_cutting=False).status == "unreachable"
+    # with wrap the start has other, legal ways out
+    res = wavefront_path(cs, start, goal, wrap=True, corner_cutting=False)
+    assert res.reached
+    lab = reference_labels(occ, (2, 2), True, False)
+    assert_valid_path(cs, lab, res, (0, 0), (2, 2), True, False)
+
+
+def test_wrap_crosses_the_seam():
+    occ = np.zeros((12, 12), dtype=bool)
+    occ[:, 6] = True  # a wall at beta = 180 deg: without wrap the two halves are cut apart
+    cs = CSpace.from_occupancy(occ)
+    start, goal = cs.q_of(5, 2), cs.q_of(5, 9)
+    assert wavefront_path(cs, start, goal).status == "unreachable"
+    res = wavefront_path(cs, start, goal, wrap=True)
+    assert res.reached and res.iterations == 5  # 2 -> 1 -> 0 -> 11 -> 10 -> 9
+    betas = np.degrees(res.path[:, 1])
+    assert betas.min() >= 0 and betas.max() < 360
+    assert np.any(np.abs(np.diff(betas)) > 180)  # the stored angles jump at the seam
+
+
+@pytest.mark.parametrize("wrap", [False, True])
+def test_paths_in_free_space_turn_at_most_once(wrap):
+    # in an empty grid the straightest shortest path is one straight run and one diagonal run
+    n = 21  # odd: on the torus every cell has one shortest way round to each other cell
+    cs = CSpace.from_occupancy(np.zeros((n, n), dtype=bool))
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        s, g = rng.integers(n, size=(2, 2))
+        res = wavefront_path(cs, cs.q_of(*s), cs.q_of(*g), wrap=wrap)
+        offset = g - s
+        if wrap:
+            offset = (offset + n // 2) % n - n // 2
+        assert res.iterations == np.max(np.abs(offset))
+        cells = np.array(cells_of(cs, res.path))
+        steps = np.diff(cells, axis=0)
+        if wrap:
+            steps = (steps + 1) % n - 1
+        turns = np.sum(np.any(steps[1:] != steps[:-1], axis=1))
+        assert turns <= 1, (s, g, cells)
+        again = wavefront_path(cs, cs.q_of(*s), cs.q_of(*g), wrap=wrap)
+        np.testing.assert_array_equal(again.path, res.path)
+
+
+def test_goal_or_start_in_collision_raises():
+    occ = np.zeros((8, 8), dtype=bool)
+    occ[4, 4] = True
+    cs = CSpace.from_occupancy(occ)
+    with pytest.raises(ValueError, match=r"goal.*180 deg.*collision"):
+        wavefront(cs, cs.q_of(4, 4))
+    with pytest.raises(ValueError, match="goal"):
+        wavefront_path(cs, cs.q_of(0, 0), cs.q_of(4, 4))
+    with pytest.raises(ValueError, match=r"start.*collision"):
+        wavefront_path(cs, cs.q_of(4, 4), cs.q_of(0, 0))
+    with pytest.raises(ValueError, match="shape"):
+        wavefront(cs, [0.0, 0.0, 0.0])
+    with pytest.raises(ValueError):
+        wavefront(occ, [0.0, 0.0])
+
+
+def test_real_cspace_matches_the_reference():
+    arm = Arm(35, 35, base=(50, 10))
+    ws = Workspace(obstacles=[Circle((40, 55), 8)])
+    cs = build_cspace(arm, ws, resolution_deg=5)
+    goal_q = np.array(arm.inverse(60, 40, elbow="up"))
+    start_q = np.array(arm.inverse(20, 70, elbow="up"))
+    goal = tuple(int(k) for k in cs.cell_of(goal_q))
+    start = tuple(int(k) for k in cs.cell_of(start_q))
+    for wrap in (False, True):
+        lab = wavefront(cs, goal_q, wrap=wrap)
+        ref = reference_labels(cs.occupied, goal, wrap, True)
+        np.testing.assert_array_equal(lab, ref)
+        res = wavefront_path(cs, start_q, goal_q, wrap=wrap)
+        assert_valid_path(cs, ref, res, start, goal, wrap, True)
+
+
+# ---------------------------------------------------------------- check_path
+
+ARM = Arm(35, 35, base=(50, 10))
+DISC = Workspace(obstacles=[Circle((40, 55), 8)])
+
+
+def deg(*rows):
+    return np.radians(np.array(rows, dtype=float))
+
+
+def test_check_path_finds_a_collision_through_an_obstacle():
+    # the stretched arm (beta = 0) swept from 60 to 120 deg passes over the disc
+    assert collides(ARM, DISC, np.radians(100), 0.0)
+    assert check_path(ARM, DISC, deg([60, 0], [100, 0], [120, 0])) == 0
+    assert check_path(ARM, DISC, deg([60, 0], [80, 0], [100, 0], [120, 0])) == 1
+    assert check_path(ARM, DISC, deg([60, 0], [70, 0], [80, 0], [90, 0], [120, 0])) == 3
+
+
+def test_check_path_checks_both_endpoints():
+    # a block whose lower edge the tip reaches only at the very end (alpha = 90 deg, y = 80)
+    cap = Workspace(obstacles=[Rectangle(49, 51, 80 - 1e-4, 90)])
+    assert collides(ARM, cap, np.radians(90), 0.0)
+    assert not collides(ARM, cap, np.radians(90 - 0.1), 0.0)
+    assert check_path(ARM, cap, deg([60, 0], [75, 0], [90, 0])) == 1
+    assert check_path(ARM, cap, deg([90, 0], [60, 0])) == 0
+    assert check_path(ARM, cap, deg([90, 0])) == 0  # a one-point path
+    assert check_path(ARM, cap, deg([60, 0])) is None
+
+
+def test_check_path_passes_a_clearly_free_path():
+    path = deg([60, 0], [75, 10], [90, 0], [90, 40])
+    # independently: every configuration on a much finer sampling is free
+    t = np.linspace(0, 1, 2001)[:, None]
+    for a, b in zip(path, path[1:]):
+        q = a + t * (b - a)
+        assert not collides(ARM, DISC, q[:, 0], q[:, 1]).any()
+    assert check_path(ARM, DISC, path) is None
+    assert check_path(ARM, DISC, path[:1]) is None
+
+
+def test_check_path_catches_a_thin_obstacle_between_free_samples():
+    wall = Workspace(obstacles=[Rectangle(49.9, 50.1, 40, 60)])  # 0.2 units thick
+    path = deg([60, 0], [80, 0], [100, 0])
+    assert not collides(ARM, wall, path[:, 0], path[:, 1]).any()  # every sample is free
+    assert check_path(ARM, wall, path) == 1  # the arm is vertical (x = 50) at 90 deg
+    assert check_path(ARM, wall, path, max_step_deg=25) is None  # too coarse to see it
+
+
+def test_check_path_takes_the_short_way_round():
+    arm = Arm(20, 20, base=(50, 50))
+    ws = Workspace(obstacles=[Rectangle(75, 76, 49, 51)])  # on the arm's line at alpha = 0
+    short = deg([350, 0], [10, 0])
+    assert check_path(arm, ws, short) == 0
+    # the long way round (through 180 deg) is free: the wrap rule really changes the answer
+    assert check_path(arm, ws, deg([350, 0], [180, 0], [10, 0])) is None
+    assert check_path(arm, ws, deg([0, 350], [0, 10])) == 0
+
+
+def test_check_path_matches_a_per_segment_loop():
+    rng = np.random.default_rng(3)
+    step = 0.5
+    for _ in range(20):
+        path = rng.uniform(0, 2 * np.pi, size=(int(rng.integers(1, 6)), 2))
+        path = path[0] + np.cumsum(rng.normal(0, 0.3, size=path.shape), axis=0)
+        expected = None
+        segments = zip(path, path[1:]) if len(path) > 1 else [(path[0], path[0])]
+        for k, (a, b) in enumerate(segments):
+            d = (b - a + np.pi) % (2 * np.pi) - np.pi  # all |d| < pi here
+            m = max(1, int(np.ceil(np.max(np.abs(np.degrees(d))) / step)))
+            q = a + np.linspace(0, 1, m + 1)[:, None] * d
+            if collides(ARM, DISC, q[:, 0], q[:, 1]).any():
+                expected = k
+                break
+        assert check_path(ARM, DISC, path, max_step_deg=step) == expected
+
+
+def test_check_path_validates_its_input():
+    good = deg([60, 0], [90, 0])
+    for bad_step in (0, -1, np.nan, np.inf):
+        with pytest.raises(ValueError, match="max_step_deg"):
+            check_path(ARM, DISC, good, max_step_deg=bad_step)
+    for bad_path in (np.zeros(2), np.zeros((0, 2)), np.zeros((3, 3)), [[0.0, np.nan]]):
+        with pytest.raises(ValueError, match="path"):
+            check_path(ARM, DISC, bad_path)
+    with pytest.raises(ValueError, match="max_step_deg"):
+        check_path(ARM, DISC, good, max_step_deg=1e-7)
