@@ -77,6 +77,19 @@ def _check_path_loop(path: np.ndarray, max_step_deg: float) -> int | None:
     return None
 
 
+def _best_medians(*fns, rounds: int = 5, repeat: int = 11) -> list[float]:
+    """Median times of ``fns``, measured in alternating rounds; the best round for each.
+
+    Alternating keeps a comparison fair when other processes share the cores: both sides
+    see the same load, and the best of several rounds discards the rounds that lost the CPU.
+    """
+    best = [float("inf")] * len(fns)
+    for _ in range(rounds):
+        for k, fn in enumerate(fns):
+            best[k] = min(best[k], median_time(fn, repeat=repeat))
+    return best
+
+
 def run() -> tuple[str, list[Row]]:
     rows: list[Row] = []
     for res in (2.0, 1.0, 0.5):
@@ -87,12 +100,11 @@ def run() -> tuple[str, list[Row]]:
         labels = wavefront(cs, GOAL)
         order = breadth_first_order(graph, gi * n + gj, directed=True, return_predecessors=False)
         assert order.size == int(np.sum(labels >= 2))  # the same graph, the same reached set
-        t = median_time(lambda cs=cs: wavefront(cs, GOAL), repeat=21)
-        t_scipy = median_time(
+        t, t_scipy = _best_medians(
+            lambda cs=cs: wavefront(cs, GOAL),
             lambda g=graph, s=gi * n + gj: breadth_first_order(
                 g, s, directed=True, return_predecessors=False
             ),
-            repeat=21,
         )
         note = f"{n}x{n}, {int(labels.max()) - 2} rings; scipy/ours = {t_scipy / t:.2f}"
         rows.append(Row(f"wavefront {res:g} deg", t, "scipy BFS (order only)", t_scipy, note))
@@ -102,44 +114,37 @@ def run() -> tuple[str, list[Row]]:
         rows.append(Row(f"wavefront {res:g} deg", t, "deque BFS (Python)", t_naive))
 
     cs = build_cspace(ARM, WORKSPACE, resolution_deg=1.0)
-    t_warm = median_time(lambda: wavefront(cs, GOAL), repeat=21)
+    result = wavefront_path(cs, START, GOAL)
 
     def cold() -> None:
         _cached_table.cache_clear()
         wavefront(cs, GOAL)
 
-    rows.append(
-        Row("wavefront 1 deg, cold", median_time(cold), "warm call", t_warm, "builds the table")
+    t_warm, t_cold, t_wrap, t_corner, t_path = _best_medians(
+        lambda: wavefront(cs, GOAL),
+        cold,
+        lambda: wavefront(cs, GOAL, wrap=True),
+        lambda: wavefront(cs, GOAL, corner_cutting=False),
+        lambda: wavefront_path(cs, START, GOAL),
     )
-    rows.append(
-        Row(
-            "wavefront 1 deg, wrap=True",
-            median_time(lambda: wavefront(cs, GOAL, wrap=True), repeat=21),
-            "wrap=False",
-            t_warm,
-        )
-    )
-    rows.append(
+    rows += [
+        Row("wavefront 1 deg, cold", t_cold, "warm call", t_warm, "builds the neighbour table"),
+        Row("wavefront 1 deg, wrap=True", t_wrap, "wrap=False", t_warm),
         Row(
             "wavefront 1 deg, corner_cutting=False",
-            median_time(lambda: wavefront(cs, GOAL, corner_cutting=False), repeat=21),
+            t_corner,
             "corner_cutting=True",
             t_warm,
             "masks blocked diagonals per call",
-        )
-    )
-
-    result = wavefront_path(cs, START, GOAL)
-    t_path = median_time(lambda: wavefront_path(cs, START, GOAL), repeat=21)
-    rows.append(
+        ),
         Row(
             "wavefront_path 1 deg",
             t_path,
             "wavefront alone",
             t_warm,
             f"{result.status}, {result.iterations} steps",
-        )
-    )
+        ),
+    ]
 
     path = result.path
     hit = check_path(ARM, WORKSPACE, path)
@@ -149,12 +154,15 @@ def run() -> tuple[str, list[Row]]:
         + len(path)
         - 1
     )
+    t_check, t_loop = _best_medians(
+        lambda: check_path(ARM, WORKSPACE, path), lambda: _check_path_loop(path, 0.25)
+    )
     rows.append(
         Row(
             "check_path, that path, 0.25 deg",
-            median_time(lambda: check_path(ARM, WORKSPACE, path)),
+            t_check,
             "collides per segment",
-            median_time(lambda: _check_path_loop(path, 0.25)),
+            t_loop,
             f"{len(path) - 1} segments, {checks} configurations, first hit: {hit}",
         )
     )
