@@ -37,6 +37,7 @@ __all__ = [
     "draw_field",
     "clip_potential",
     "draw_wavefront",
+    "wavefront_layers",
     "draw_path",
     "path_deg_for_plot",
     "draw_path_workspace",
@@ -479,8 +480,9 @@ def draw_field(
     levels : int or sequence of float
         Contour levels (``"contour"`` only).
     stride : int, optional
-        Plot every ``stride``-th sample of the surface in each direction; by default chosen
-        so that at most 64 x 64 samples are drawn (fast to render).
+        Use every ``stride``-th sample in each direction. By default all samples for
+        contours and, for the surface, a stride that leaves at most 64 x 64 samples (fast to
+        render).
     colorbar : bool
         Add a colour bar labelled "potential" (``"contour"`` only).
     cmap : str
@@ -516,23 +518,27 @@ def draw_field(
             f"potential has shape {z.shape} but the C-space grid is {cspace.occupied.shape}"
         )
     z, ceiling = clip_potential(z, clip)
-    a_deg = np.degrees(cspace.alphas)
-    b_deg = np.degrees(cspace.betas)
+    n = z.shape[0]
+    if stride is None:
+        s = max(1, int(np.ceil(n / 64))) if kind == "surface" else 1
+    else:
+        s = int(stride)
+        if s < 1:
+            raise ValueError(f"stride must be >= 1, got {stride!r}")
+    idx = np.r_[0:n:s]
+    a_deg = np.degrees(cspace.alphas[idx])
+    b_deg = np.degrees(cspace.betas[idx])
+    z = z[np.ix_(idx, idx)]
     norm = colors.Normalize(vmin=float(z.min()), vmax=ceiling)
     drawn: list[Artist] = []
     if kind == "surface":
         ax = _new_axes(ax, projection="3d")
         if getattr(ax, "name", "") != "3d":
             raise ValueError('kind="surface" needs a 3-D axes: add_subplot(projection="3d")')
-        n = z.shape[0]
-        s = int(stride) if stride is not None else max(1, int(np.ceil(n / 64)))
-        if s < 1:
-            raise ValueError(f"stride must be >= 1, got {stride!r}")
-        idx = np.r_[0:n:s]
-        aa, bb = np.meshgrid(a_deg[idx], b_deg[idx], indexing="ij")
+        aa, bb = np.meshgrid(a_deg, b_deg, indexing="ij")
         kw = {"linewidth": 0, "antialiased": False, "rstride": 1, "cstride": 1}
         kw.update(style)
-        surf = ax.plot_surface(aa, bb, z[np.ix_(idx, idx)], cmap=cmap, norm=norm, **kw)
+        surf = ax.plot_surface(aa, bb, z, cmap=cmap, norm=norm, **kw)
         ax.set_xlim(0, 360)
         ax.set_ylim(0, 360)
         ax.set_zlim(norm.vmin, ceiling)
@@ -561,8 +567,19 @@ def draw_field(
 # --------------------------------------------------------------------------- wave-front
 
 
-def _wave_layers(grid: NDArray) -> tuple[NDArray, np.ma.MaskedArray]:
-    """(obstacle mask as 0/1, wave values masked where there is no wave), both transposed."""
+def wavefront_layers(grid: ArrayLike) -> tuple[NDArray, np.ma.MaskedArray]:
+    """The two image layers of :func:`draw_wavefront`, transposed for ``imshow``.
+
+    Returns ``(background, waves)``: ``background`` is 1 on obstacle cells and 0 elsewhere;
+    ``waves`` holds the wave values, masked where there is none (obstacles, unreached).
+    An explorer updates a drawn map with ``bg.set_data(background)``, ``im.set_data(waves)``.
+
+    Examples
+    --------
+    >>> bg, waves = wavefront_layers(np.array([[2, 1], [0, 3]]))
+    >>> bg.tolist(), waves.filled(-1).tolist()
+    ([[0, 1], [0, 0]], [[2, -1], [-1, 3]])
+    """
     g = np.asarray(grid)
     background = (g == 1).astype(np.uint8).T
     waves = np.ma.masked_less(g, 2).T
@@ -620,7 +637,7 @@ def draw_wavefront(
             f"grid has shape {g.shape} but the C-space grid is {cspace.occupied.shape}"
         )
     ax = _new_axes(ax)
-    background, waves = _wave_layers(g)
+    background, waves = wavefront_layers(g)
     bg = ax.imshow(
         background,
         origin="lower",
@@ -723,7 +740,7 @@ def draw_path(
     label : str, optional
         Legend label of the line.
     markers : bool
-        Mark the start (green circle) and the end (red star).
+        Mark the start (green circle) and the end (red cross: where the path stops).
     **style
         Further :class:`~matplotlib.lines.Line2D` properties for the line.
 
@@ -751,7 +768,7 @@ def draw_path(
         first = d[0]
         last = d[-1]
         (s,) = ax.plot(*first, "o", color=START_COLOR, markeredgecolor="w", markersize=8, zorder=5)
-        (e,) = ax.plot(*last, "*", color=GOAL_COLOR, markeredgecolor="w", markersize=13, zorder=5)
+        (e,) = ax.plot(*last, "X", color=GOAL_COLOR, markeredgecolor="w", markersize=10, zorder=6)
         drawn += [s, e]
     if new:
         ax.set_xlim(0, 360)
