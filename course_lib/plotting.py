@@ -578,7 +578,7 @@ def wavefront_layers(grid: ArrayLike) -> tuple[NDArray, np.ma.MaskedArray]:
     --------
     >>> bg, waves = wavefront_layers(np.array([[2, 1], [0, 3]]))
     >>> bg.tolist(), waves.filled(-1).tolist()
-    ([[0, 1], [0, 0]], [[2, -1], [-1, 3]])
+    ([[0, 0], [1, 0]], [[2, -1], [-1, 3]])
     """
     g = np.asarray(grid)
     background = (g == 1).astype(np.uint8).T
