@@ -5,11 +5,11 @@ turned clockwise from link 1 (see ``shared/design/api.md`` and the README).
 """
 
 from .cspace import CSpace, build_cspace
+from .descent import descent_outcomes, gradient_descent
 from .geometry import Circle, Rectangle, Workspace
 from .kinematics import Arm, UnreachableError
+from .potential import PotentialField
 from .result import PlanResult
-
-# planners: potential field and gradient descent
 from .wavefront import check_path, wavefront, wavefront_path
 
 __all__ = [
@@ -22,6 +22,9 @@ __all__ = [
     "build_cspace",
     "PlanResult",
     # planners
+    "PotentialField",
+    "gradient_descent",
+    "descent_outcomes",
     "wavefront",
     "wavefront_path",
     "check_path",

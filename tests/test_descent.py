@@ -1,0 +1,253 @@
+"""Gradient descent: stop rules, path invariants, and the vectorised many-starts version.
+
+The invariants are checked on random fields; the stop reasons on hand-made grids whose
+outcome is clear from the geometry, never from numbers printed by the code under test.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from course_lib import CSpace
+from course_lib.descent import (
+    DEFAULT_MIN_PROGRESS,
+    DEFAULT_WINDOW,
+    STATUSES,
+    descent_outcomes,
+    gradient_descent,
+)
+from course_lib.potential import PotentialField
+
+
+def blobs(seed: int, n: int = 36) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    occ = np.zeros((n, n), dtype=bool)
+    ii, jj = np.ogrid[:n, :n]
+    for _ in range(int(rng.integers(2, 6))):
+        ci, cj = rng.integers(0, n, size=2)
+        r = rng.integers(2, n // 5)
+        occ |= (ii - ci) ** 2 + (jj - cj) ** 2 <= r * r
+    return occ
+
+
+def random_setup(seed: int) -> tuple[PotentialField, np.ndarray, float]:
+    rng = np.random.default_rng(seed)
+    occ = blobs(seed)
+    cs = CSpace.from_occupancy(occ)
+    free = np.argwhere(~occ)
+    g, s = free[rng.choice(len(free), size=2, replace=False)]
+    field = PotentialField(
+        cs,
+        cs.q_of(*g),
+        zeta=1.0,
+        eta=float(rng.uniform(0.0, 0.05)),
+        rho0=float(rng.uniform(1.0, 4.0) * cs.step),
+        aggregate=str(rng.choice(["max", "sum"])),
+    )
+    start = cs.q_of(*s) + rng.uniform(-0.4, 0.4, size=2) * cs.step
+    step = float(rng.uniform(0.2, 1.0) * cs.step)
+    return field, start, step
+
+
+def check_invariants(field: PotentialField, result, start, step, tol, max_iters) -> None:
+    cs = field.cspace
+    path = result.path
+    assert result.status in STATUSES
+    assert path.ndim == 2 and path.shape[1] == 2
+    np.testing.assert_array_equal(path[0], start)
+    assert len(path) == result.iterations + 1
+    assert result.iterations <= max_iters
+    # every step has the requested length
+    if len(path) > 1:
+        np.testing.assert_allclose(np.linalg.norm(np.diff(path, axis=0), axis=-1), step)
+    free = np.atleast_1d(cs.is_free(path))
+    dist = np.linalg.norm(path - field.goal, axis=-1)
+    if result.status == "collision":
+        assert not free[-1] and np.all(free[:-1])
+    else:
+        assert np.all(free), "a descent path point lies in an occupied cell"
+    if result.status == "reached":
+        assert dist[-1] <= tol
+        assert np.all(dist[:-1] > tol)  # it would have stopped earlier
+    else:
+        assert np.all(dist[free] > tol)  # never within tol without saying so
+    if result.status == "max_iterations":
+        assert result.iterations == max_iters
+    if result.status == "local_minimum" and result.iterations >= DEFAULT_WINDOW:
+        # the documented rule, recomputed: the last window is the first slow one
+        w = DEFAULT_WINDOW
+        net = np.linalg.norm(path[w:] - path[:-w], axis=-1)
+        slow = net < DEFAULT_MIN_PROGRESS * w * step
+        assert slow[-1] and not np.any(slow[:-1])
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), max_iters=st.sampled_from([0, 3, 40, 2000]))
+def test_descent_invariants_on_random_fields(seed: int, max_iters: int) -> None:
+    field, start, step = random_setup(seed)
+    r = gradient_descent(field, start, step, max_iters=max_iters)
+    check_invariants(field, r, start, step, step, max_iters)
+
+
+@pytest.mark.parametrize("tol_factor", [0.0, 0.5, 3.0])
+def test_explicit_tol_is_respected(tol_factor: float) -> None:
+    for seed in range(5):
+        field, start, step = random_setup(seed)
+        tol = tol_factor * step
+        r = gradient_descent(field, start, step, max_iters=500, tol=tol)
+        check_invariants(field, r, start, step, tol, 500)
+
+
+# --------------------------------------------------------------------- hand-made outcomes
+def open_field(eta: float = 0.0, zeta: float = 1.0) -> PotentialField:
+    cs = CSpace.from_occupancy(np.zeros((36, 36), dtype=bool))
+    return PotentialField(cs, goal=(1.0, 1.0), zeta=zeta, eta=eta, rho0=0.5)
+
+
+def test_free_space_goes_straight_to_the_goal() -> None:
+    field = open_field()
+    start = np.array([4.0, 5.0])
+    step = 0.1
+    r = gradient_descent(field, start, step)
+    assert r.status == "reached"
+    d = np.linalg.norm(start - field.goal)  # 5.0
+    assert r.iterations == math.ceil((d - step) / step - 1e-9)
+    direction = (field.goal - start) / d
+    np.testing.assert_allclose(
+        r.path, start + np.outer(np.arange(r.iterations + 1) * step, direction)
+    )
+
+
+def test_start_within_tol_is_reached_without_a_step() -> None:
+    field = open_field()
+    r = gradient_descent(field, field.goal + 0.01, step=0.1)
+    assert (r.status, r.iterations, r.path.shape) == ("reached", 0, (1, 2))
+
+
+def test_zero_force_is_a_local_minimum() -> None:
+    field = open_field(zeta=0.0)  # no attraction, no obstacles: F = 0 everywhere
+    r = gradient_descent(field, (4.0, 4.0), step=0.1)
+    assert (r.status, r.iterations) == ("local_minimum", 0)
+
+
+def wall_grid() -> CSpace:
+    """A wall across the alpha axis at alpha ~ 3.5 rad, with a pocket opening to alpha < 3.5."""
+    occ = np.zeros((36, 36), dtype=bool)
+    occ[20, 8:28] = True  # the wall
+    occ[14:21, 8] = True  # the pocket's sides
+    occ[14:21, 27] = True
+    return CSpace.from_occupancy(occ)
+
+
+def test_pocket_traps_the_descent() -> None:
+    cs = wall_grid()
+    field = PotentialField(cs, goal=(5.5, 3.1), zeta=1.0, eta=0.05, rho0=0.6)
+    r = gradient_descent(field, (2.0, 3.1), step=0.05)
+    assert r.status == "local_minimum"
+    check_invariants(field, r, np.array([2.0, 3.1]), 0.05, 0.05, 10_000)
+    assert r.path[-1, 0] < cs.alphas[20]  # stuck in front of the wall
+
+
+def test_without_repulsion_it_walks_into_the_wall() -> None:
+    cs = wall_grid()
+    field = PotentialField(cs, goal=(5.5, 3.1), zeta=1.0, eta=0.0, rho0=0.6)
+    start = np.array([2.0, 3.1])
+    r = gradient_descent(field, start, step=0.05)
+    assert r.status == "collision"
+    assert not cs.is_free(r.path[-1])
+    check_invariants(field, r, start, 0.05, 0.05, 10_000)
+
+
+def test_max_iters_bounds_the_steps() -> None:
+    field = open_field()
+    r = gradient_descent(field, (6.0, 6.0), step=0.01, max_iters=25)
+    assert (r.status, r.iterations, len(r.path)) == ("max_iterations", 25, 26)
+    r0 = gradient_descent(field, (6.0, 6.0), step=0.01, max_iters=0)
+    assert (r0.status, r0.iterations, len(r0.path)) == ("max_iterations", 0, 1)
+
+
+# ---------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"step": 0.0}, "step"),
+        ({"step": -0.1}, "step.*-0.1"),
+        ({"step": float("nan")}, "step"),
+        ({"max_iters": -1}, "max_iters"),
+        ({"max_iters": 2.5}, "max_iters"),
+        ({"tol": -1.0}, "tol"),
+        ({"window": 0}, "window"),
+        ({"min_progress": 2.0}, "min_progress"),
+    ],
+)
+def test_bad_arguments_raise(kwargs: dict, match: str) -> None:
+    field = open_field()
+    args = {"step": 0.1}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        gradient_descent(field, (3.0, 3.0), **args)
+    with pytest.raises(ValueError, match=match):
+        descent_outcomes(field, [(3.0, 3.0)], **args)
+
+
+def test_start_in_collision_raises() -> None:
+    cs = wall_grid()
+    field = PotentialField(cs, goal=(5.5, 3.1), zeta=1.0, eta=0.05, rho0=0.6)
+    bad = cs.q_of(20, 15)
+    with pytest.raises(ValueError, match=r"start .*occupied cell \(20, 15\)"):
+        gradient_descent(field, bad, step=0.05)
+    with pytest.raises(ValueError, match=r"index 1"):
+        descent_outcomes(field, [(1.0, 1.0), bad], step=0.05)
+
+
+def test_shape_and_type_errors() -> None:
+    field = open_field()
+    with pytest.raises(ValueError, match="shape"):
+        gradient_descent(field, (1.0, 2.0, 3.0), step=0.1)
+    with pytest.raises(ValueError, match="shape"):
+        descent_outcomes(field, (1.0, 2.0), step=0.1)
+    with pytest.raises(ValueError, match="PotentialField"):
+        gradient_descent("field", (1.0, 2.0), step=0.1)
+
+
+# ------------------------------------------------------------------------ many starts
+@pytest.mark.parametrize("seed", range(4))
+def test_descent_outcomes_agrees_with_gradient_descent(seed: int) -> None:
+    field, _, step = random_setup(seed)
+    cs = field.cspace
+    rng = np.random.default_rng(seed)
+    free = np.argwhere(~cs.occupied)
+    starts = cs.q_of(*free[rng.choice(len(free), size=30, replace=False)].T)
+    starts = starts + rng.uniform(-0.3, 0.3, size=starts.shape) * cs.step
+    starts = starts[np.atleast_1d(cs.is_free(starts))]
+    before = starts.copy()
+    status, final = descent_outcomes(field, starts, step, max_iters=400)
+    np.testing.assert_array_equal(starts, before)
+    assert status.shape == (len(starts),) and final.shape == (len(starts), 2)
+    for k, s in enumerate(starts):
+        r = gradient_descent(field, s, step, max_iters=400)
+        assert status[k] == r.status
+        np.testing.assert_array_equal(final[k], r.path[-1])
+
+
+def test_descent_outcomes_covers_every_status() -> None:
+    cs = wall_grid()
+    field = PotentialField(cs, goal=(5.5, 3.1), zeta=1.0, eta=0.05, rho0=0.6)
+    starts = np.array([[2.0, 3.1], [5.0, 1.0], [5.5, 3.12], [0.3, 6.0]])
+    # the last start is 5.96 rad from the goal: more than 80 steps of 0.05
+    status, final = descent_outcomes(field, starts, step=0.05, max_iters=80)
+    assert status[0] == "local_minimum"  # in front of the pocket's wall
+    assert status[2] == "reached"  # starts within tol
+    assert status[3] == "max_iterations"
+    np.testing.assert_array_equal(final[2], starts[2])
+    assert set(status) <= set(STATUSES)
+
+
+def test_descent_outcomes_on_no_starts() -> None:
+    status, final = descent_outcomes(open_field(), np.empty((0, 2)), step=0.1)
+    assert status.shape == (0,) and final.shape == (0, 2)
