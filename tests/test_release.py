@@ -1,0 +1,506 @@
+"""The release tool: student versions keep no solution, no hidden test and no output, never
+overwrite a student's work by accident, and run top to bottom with every check "not
+attempted yet"."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
+
+from course_lib import checks
+from course_lib.release import CODE_STUB, TEXT_STUB, ReleaseError, main, release_notebook
+
+REPO = Path(__file__).resolve().parents[1]
+NOTEBOOKS = REPO / "notebooks"
+MARKERS = ("BEGIN SOLUTION", "END SOLUTION", "BEGIN HIDDEN TESTS", "END HIDDEN TESTS")
+
+# Lines of the fixture's solutions and hidden tests: none may survive a release.
+SECRET_LINES = [
+    "x = xb + arm.l1 * math.cos(alpha) + arm.l2 * math.cos(alpha - beta)",
+    "y = yb + arm.l1 * math.sin(alpha) + arm.l2 * math.sin(alpha - beta)",
+    "d = math.hypot(x - arm.base[0], y - arm.base[1])",
+    "return abs(arm.l1 - arm.l2) <= d <= arm.l1 + arm.l2",
+    "assert checks.check_forward(forward).passed  # hidden",
+    "The tip moves on a circle of radius l2 around the elbow.",
+]
+SECRET_OUTPUT = "tip at (85.0, 10.0) -- SECRET OUTPUT"
+
+
+def solution_meta(grade_id, *, grade=False, points=None):
+    meta = {
+        "grade": grade,
+        "grade_id": grade_id,
+        "locked": False,
+        "schema_version": 3,
+        "solution": True,
+        "task": False,
+    }
+    if grade:
+        meta["points"] = points
+    return {"nbgrader": meta}
+
+
+def check_meta(grade_id, points=1):
+    return {
+        "nbgrader": {
+            "grade": True,
+            "grade_id": grade_id,
+            "locked": True,
+            "points": points,
+            "schema_version": 3,
+            "solution": False,
+            "task": False,
+        }
+    }
+
+
+def fixture_notebook() -> nbformat.NotebookNode:
+    """A small exercise notebook as the course writes them: two exercises with checks."""
+    nb = new_notebook()
+    nb.metadata["kernelspec"] = {
+        "name": "python3",
+        "display_name": "Python 3",
+        "language": "python",
+    }
+    nb.metadata["language_info"] = {"name": "python"}
+    nb.metadata["widgets"] = {
+        "application/vnd.jupyter.widget-state+json": {
+            "state": {"abc": {"model_name": "IntSliderModel", "state": {"value": 42}}},
+            "version_major": 2,
+            "version_minor": 0,
+        }
+    }
+    nb.metadata["celltoolbar"] = "Create Assignment"
+    forward = new_code_cell(
+        "def forward(arm, alpha, beta):\n"
+        '    """The tip position (x, y)."""\n'
+        "    ### BEGIN SOLUTION\n"
+        "    xb, yb = arm.base\n"
+        f"    {SECRET_LINES[0]}\n"
+        f"    {SECRET_LINES[1]}\n"
+        "    return x, y\n"
+        "    ### END SOLUTION",
+        metadata=solution_meta("forward"),
+        execution_count=3,
+        outputs=[new_output("stream", name="stdout", text=SECRET_OUTPUT + "\n")],
+    )
+    check_forward = new_code_cell(
+        "### BEGIN HIDDEN TESTS\n"
+        f"{SECRET_LINES[4]}\n"
+        "### END HIDDEN TESTS\n"
+        "checks.check_forward(forward)",
+        metadata=check_meta("check_forward"),
+        execution_count=4,
+        outputs=[
+            new_output(
+                "execute_result",
+                data={"text/plain": "[forward] Correct: ..."},
+                execution_count=4,
+            )
+        ],
+    )
+    reachable = new_code_cell(
+        "def reachable(arm, x, y):\n"
+        "    ### BEGIN SOLUTION\n"
+        f"    {SECRET_LINES[2]}\n"
+        f"    {SECRET_LINES[3]}\n"
+        "    ### END SOLUTION",
+        metadata=solution_meta("reachable"),
+    )
+    slider = new_code_cell(
+        "import ipywidgets\nipywidgets.IntSlider(42)",
+        execution_count=6,
+        outputs=[
+            new_output(
+                "display_data",
+                data={
+                    "text/plain": "IntSlider(value=42)",
+                    "application/vnd.jupyter.widget-view+json": {
+                        "model_id": "abc",
+                        "version_major": 2,
+                        "version_minor": 0,
+                    },
+                },
+            )
+        ],
+    )
+    slider.metadata["scrolled"] = True
+    nb.cells = [
+        new_markdown_cell("# Fixture\nTwo exercises, easy to hard."),
+        new_code_cell("import math\n\nfrom course_lib import checks", execution_count=1),
+        forward,
+        check_forward,
+        reachable,
+        new_code_cell("checks.check_reachable(reachable)", metadata=check_meta("check_reachable")),
+        new_markdown_cell(
+            "Why is the tip's path a circle when only beta turns?\n\n"
+            "### BEGIN SOLUTION\n"
+            f"{SECRET_LINES[5]}\n"
+            "### END SOLUTION",
+            metadata=solution_meta("why_circle", grade=True, points=1),
+        ),
+        slider,
+    ]
+    return nb
+
+
+def write(nb, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, path)
+    return path
+
+
+def cell_sources(nb) -> str:
+    return "\n".join(c.source for c in nb.cells)
+
+
+# --------------------------------------------------------------------------------------
+# release_notebook
+# --------------------------------------------------------------------------------------
+
+
+def test_released_notebook_keeps_no_solution_hidden_test_or_output():
+    source = fixture_notebook()
+    before = json.dumps(source, sort_keys=True)
+    student = release_notebook(source)
+    assert json.dumps(source, sort_keys=True) == before  # the input is not changed
+    text = cell_sources(student)
+    for line in SECRET_LINES:
+        assert line not in text
+    for marker in MARKERS:
+        assert marker not in text
+    for cell in student.cells:
+        if cell.cell_type == "code":
+            assert cell.outputs == []
+            assert cell.execution_count is None
+        assert "scrolled" not in cell.metadata
+    assert SECRET_OUTPUT not in json.dumps(student)
+    assert "widgets" not in student.metadata
+    assert "widget-state" not in json.dumps(student)
+    assert "celltoolbar" not in student.metadata
+    nbformat.validate(student)
+
+
+def test_solution_regions_become_nbgrader_stubs_at_their_indentation():
+    student = release_notebook(fixture_notebook())
+    forward = student.cells[2].source
+    assert forward == (
+        'def forward(arm, alpha, beta):\n    """The tip position (x, y)."""\n'
+        "    # YOUR CODE HERE\n    raise NotImplementedError()"
+    )
+    assert student.cells[3].source == "checks.check_forward(forward)"
+    assert student.cells[6].source == (
+        "Why is the tip's path a circle when only beta turns?\n\n" + TEXT_STUB
+    )
+    # code outside the regions is untouched
+    assert student.cells[1].source == "import math\n\nfrom course_lib import checks"
+
+
+def test_check_cells_are_locked_and_nbgrader_metadata_kept():
+    student = release_notebook(fixture_notebook())
+    check = student.cells[3].metadata
+    assert check["editable"] is False and check["deletable"] is False
+    assert check["nbgrader"]["grade_id"] == "check_forward"
+    assert student.cells[2].metadata["deletable"] is False
+    assert "editable" not in student.cells[2].metadata  # the student must edit solutions
+
+
+def test_a_solution_cell_without_markers_becomes_the_stub():
+    nb = new_notebook()
+    nb.cells = [
+        new_code_cell("answer = 42", metadata=solution_meta("answer")),
+        new_markdown_cell("Because.", metadata=solution_meta("why", grade=True, points=1)),
+    ]
+    student = release_notebook(nb)
+    assert student.cells[0].source == CODE_STUB
+    assert student.cells[1].source == TEXT_STUB
+
+
+@pytest.mark.parametrize(
+    ("source", "meta", "words"),
+    [
+        ("### BEGIN SOLUTION\nx = 1", solution_meta("a"), "never closed"),
+        ("x = 1\n### END SOLUTION", solution_meta("a"), "without 'BEGIN SOLUTION'"),
+        (
+            "### BEGIN SOLUTION\n### BEGIN SOLUTION\n### END SOLUTION",
+            solution_meta("a"),
+            "inside another",
+        ),
+        ("### BEGIN HIDDEN TESTS\nassert True", check_meta("a"), "never closed"),
+        ("### BEGIN SOLUTION\nx = 1\n### END SOLUTION", {}, "not a solution cell"),
+        ("### BEGIN HIDDEN TESTS\nassert 1\n### END HIDDEN TESTS", {}, "not a grade cell"),
+    ],
+)
+def test_bad_markers_are_clear_errors_naming_notebook_and_cell(source, meta, words):
+    nb = new_notebook()
+    nb.cells = [new_markdown_cell("intro"), new_code_cell(source, metadata=meta)]
+    with pytest.raises(ReleaseError, match=words) as info:
+        release_notebook(nb, name="03_potential_fields.ipynb")
+    assert "03_potential_fields.ipynb, cell 2 (code" in str(info.value)
+
+
+# --------------------------------------------------------------------------------------
+# The command line
+# --------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def course(tmp_path):
+    src = tmp_path / "source"
+    write(fixture_notebook(), src / "01_fixture.ipynb")
+    write(fixture_notebook(), src / "part2" / "02_fixture.ipynb")
+    write(fixture_notebook(), src / ".ipynb_checkpoints" / "01_fixture-checkpoint.ipynb")
+    (src / "answers.py").write_text("SECRET = 1\n")
+    return src
+
+
+def test_main_writes_student_notebooks_and_reports_them(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    written = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    assert written == ["01_fixture.ipynb", "part2/02_fixture.ipynb"]  # notebooks only
+    assert printed[0] == (
+        f"wrote {out / '01_fixture.ipynb'} (3 solutions replaced, 1 hidden-test region "
+        "removed, 3 outputs cleared)"
+    )
+    assert printed[1].startswith(f"wrote {out / 'part2' / '02_fixture.ipynb'} (")
+    assert printed[2] == f"2 student notebooks in {out}"
+    for path in out.rglob("*.ipynb"):
+        text = path.read_text()
+        assert all(line not in text for line in SECRET_LINES)
+        assert SECRET_OUTPUT not in text
+        nbformat.validate(nbformat.read(path, as_version=4))
+
+
+def test_main_refuses_to_overwrite_and_writes_nothing_without_force(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    (out / "part2").mkdir(parents=True)
+    work = out / "part2" / "02_fixture.ipynb"
+    work.write_text("a student's work")
+    assert main([str(course), str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "refusing to overwrite 1 existing file(s)" in err
+    assert str(work) in err and "--force" in err and "nothing was written" in err
+    assert work.read_text() == "a student's work"
+    assert not (out / "01_fixture.ipynb").exists()  # checked before writing anything
+
+    assert main([str(course), str(out), "--force"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert "raise NotImplementedError()" in work.read_text()
+
+
+def test_main_errors_are_clear_and_write_nothing(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main([str(tmp_path / "nowhere"), str(out)]) == 1
+    assert "does not exist" in capsys.readouterr().err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert main([str(empty), str(out)]) == 1
+    assert "no notebooks (*.ipynb)" in capsys.readouterr().err
+    assert main([str(empty), str(empty)]) == 1
+    assert "would overwrite the solutions" in capsys.readouterr().err
+
+    bad = fixture_notebook()
+    bad.cells[4].source = bad.cells[4].source.replace("### END SOLUTION", "")
+    src = tmp_path / "src"
+    write(fixture_notebook(), src / "01_ok.ipynb")
+    write(bad, src / "02_bad.ipynb")
+    assert main([str(src), str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "02_bad.ipynb, cell 5 (code, grade_id 'reachable'" in err
+    assert "never closed" in err and "nothing was written" in err
+    assert not out.exists()
+    assert not list(empty.iterdir())
+    with pytest.raises(SystemExit) as info:
+        main([])
+    assert info.value.code == 2
+
+
+def test_module_runs_as_a_script(course, tmp_path):
+    out = tmp_path / "student"
+    run = subprocess.run(
+        [sys.executable, "-m", "course_lib.release", str(course), str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "2 student notebooks in" in run.stdout
+    assert (out / "01_fixture.ipynb").exists()
+
+
+# --------------------------------------------------------------------------------------
+# The student version runs top to bottom; in strict mode the checks fail their cells
+# --------------------------------------------------------------------------------------
+
+
+def execute(nb, cwd: Path, env: dict[str, str]) -> nbformat.NotebookNode:
+    from nbclient import NotebookClient
+
+    nb = nbformat.from_dict(json.loads(json.dumps(nb)))
+    nb.cells.insert(0, new_code_cell("import sys\nprint(sys.executable)"))
+    old = {k: os.environ.get(k) for k in env}
+    os.environ.update({k: v for k, v in env.items() if v is not None})
+    for k, v in env.items():
+        if v is None:
+            os.environ.pop(k, None)
+    try:
+        client = NotebookClient(
+            nb,
+            kernel_name="python3",
+            timeout=120,
+            allow_errors=True,
+            resources={"metadata": {"path": str(cwd)}},
+        )
+        client.execute()
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    printed = nb.cells.pop(0).outputs[0]["text"].strip()
+    assert Path(printed).resolve() == Path(sys.executable).resolve(), (
+        f"the python3 kernel runs {printed}, not this venv's {sys.executable}"
+    )
+    return nb
+
+
+def errors(nb):
+    return [
+        o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"
+    ]
+
+
+def check_outputs(nb):
+    texts = []
+    for cell in nb.cells:
+        if cell.metadata.get("nbgrader", {}).get("grade") and cell.cell_type == "code":
+            (result,) = [o for o in cell.outputs if o.output_type == "execute_result"]
+            assert "text/html" in result.data
+            texts.append(result.data["text/plain"])
+    return texts
+
+
+def test_student_version_runs_top_to_bottom_with_every_check_not_attempted(tmp_path):
+    source = fixture_notebook()
+    ran = execute(source, tmp_path, {checks.STRICT_ENV: None})
+    assert errors(ran) == []
+    assert [t.split(":")[0] for t in check_outputs(ran)] == [
+        "[forward] Correct",
+        "[reachable] Correct",
+    ]
+
+    student = execute(release_notebook(source), tmp_path, {checks.STRICT_ENV: None})
+    assert errors(student) == []
+    texts = check_outputs(student)
+    assert len(texts) == 2
+    assert all("not attempted yet" in t.lower() for t in texts), texts
+
+
+def test_in_strict_mode_a_check_fails_its_cell_without_a_library_traceback(tmp_path):
+    student = execute(release_notebook(fixture_notebook()), tmp_path, {checks.STRICT_ENV: "1"})
+    failed = errors(student)
+    assert len(failed) == 2  # the two check cells; nbgrader gives them no points
+    for err in failed:
+        assert err.ename == "CheckFailed"
+        assert "Not attempted yet" in err.evalue
+        assert not any("checks.py" in line for line in err.traceback)
+
+
+# --------------------------------------------------------------------------------------
+# The course's own notebooks, once they exist
+# --------------------------------------------------------------------------------------
+
+COURSE = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")) if NOTEBOOKS.is_dir() else []
+
+
+@pytest.mark.skipif(not COURSE, reason="no course notebooks yet")
+def test_course_notebooks_release_cleanly_and_carry_their_exercises(tmp_path, capsys):
+    out = tmp_path / "student"
+    assert main([str(NOTEBOOKS), str(out)]) == 0, capsys.readouterr().err
+    for path in COURSE:
+        stem = path.stem
+        student = nbformat.read(out / path.relative_to(NOTEBOOKS), as_version=4)
+        for cell in student.cells:
+            assert not any(m in cell.source for m in MARKERS), path.name
+            if cell.cell_type == "code":
+                assert cell.outputs == [] and cell.execution_count is None
+        if stem not in checks.EXERCISES:
+            continue
+        source = nbformat.read(path, as_version=4)
+        cells = source.cells
+        for name in checks.EXERCISES[stem]:
+            where = [
+                k
+                for k, c in enumerate(cells)
+                if c.metadata.get("nbgrader", {}).get("grade")
+                and f"checks.check_{name}({name})" in c.source
+            ]
+            assert where, f"{path.name} has no check cell calling checks.check_{name}({name})"
+            before = cells[where[0] - 1].metadata.get("nbgrader", {})
+            assert before.get("solution"), (
+                f"{path.name}: check_{name}'s cell must follow its solution cell"
+            )
+
+
+# --------------------------------------------------------------------------------------
+# nbgrader removes what we remove
+# --------------------------------------------------------------------------------------
+
+
+def nbgrader_command() -> list[str] | None:
+    if importlib.util.find_spec("nbgrader") is not None:
+        return [sys.executable, "-m", "nbgrader"]
+    exe = os.environ.get("COURSE_NBGRADER")  # e.g. a scratch venv's bin/nbgrader
+    return [exe] if exe and shutil.which(exe) else None
+
+
+@pytest.mark.skipif(
+    nbgrader_command() is None,
+    reason="nbgrader is not installed (pip install nbgrader, or set COURSE_NBGRADER to its "
+    "executable) - the comparison with nbgrader generate_assignment is skipped",
+)
+def test_nbgrader_generate_assignment_removes_what_we_remove(tmp_path):
+    root = tmp_path / "course"
+    write(fixture_notebook(), root / "source" / "ps1" / "01_fixture.ipynb")
+    (root / "nbgrader_config.py").write_text(
+        "c = get_config()\n"
+        f"c.CourseDirectory.root = {str(root)!r}\n"
+        "c.CourseDirectory.course_id = 'course'\n"
+    )
+    command = nbgrader_command()
+    env = dict(os.environ)  # nbgrader runs `alembic` from its own bin folder
+    env["PATH"] = os.pathsep.join([str(Path(command[0]).parent), env.get("PATH", "")])
+    run = subprocess.run(
+        [*command, "generate_assignment", "ps1", "--force"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    theirs = nbformat.read(root / "release" / "ps1" / "01_fixture.ipynb", as_version=4)
+    ours = release_notebook(
+        nbformat.read(root / "source" / "ps1" / "01_fixture.ipynb", as_version=4)
+    )
+    assert len(theirs.cells) == len(ours.cells)
+    for mine, their in zip(ours.cells, theirs.cells):
+        assert mine.source == their.source
+        if mine.cell_type == "code":
+            assert mine.outputs == their.outputs == []
+            assert mine.execution_count is None and their.execution_count is None
+        for key in ("editable", "deletable"):
+            assert mine.metadata.get(key, True) == their.metadata.get(key, True), key
