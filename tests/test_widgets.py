@@ -1,0 +1,398 @@
+"""The explorers, built headless and driven through their controls as a student would."""
+
+from __future__ import annotations
+
+import base64
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from course_lib import Arm, Circle, build_cspace, scenarios, widgets  # noqa: E402
+from course_lib.wavefront import wavefront  # noqa: E402
+
+SC = scenarios.DEFAULT
+
+
+@pytest.fixture(autouse=True)
+def _no_pyplot_figures():
+    """Explorers draw on figures of their own: pyplot never sees a new one."""
+    before = plt.get_fignums()
+    yield
+    assert plt.get_fignums() == before
+    plt.close("all")
+
+
+def _png(w: widgets.Explorer) -> bytes:
+    (out,) = w.out.outputs
+    assert out["output_type"] == "display_data"
+    data = base64.b64decode(out["data"]["image/png"])
+    assert data.startswith(b"\x89PNG")
+    return data
+
+
+def _set(w: widgets.Explorer, **values) -> None:
+    for name, v in values.items():
+        w.controls[name].value = v
+
+
+def _healthy(w: widgets.Explorer) -> None:
+    assert w.ok, w.message
+    assert not w.message.startswith("Unexpected"), w.message
+    assert "color" not in w.status.value
+    _png(w)
+
+
+def _problem(w: widgets.Explorer, *words: str) -> None:
+    assert not w.ok
+    assert not w.message.startswith("Unexpected"), w.message
+    text = w.message.lower()
+    for word in words:
+        assert word.lower() in text, (word, w.message)
+    assert "Traceback" not in w.message and w.message.count(".") >= 1
+    assert "color" in w.status.value  # shown as a problem
+    _png(w)  # still a figure
+
+
+def _xy(line) -> np.ndarray:
+    return np.asarray(line.get_xydata(), dtype=float)
+
+
+BUILDERS = [
+    widgets.arm_explorer,
+    widgets.cspace_explorer,
+    widgets.field_explorer,
+    widgets.descent_explorer,
+    widgets.wavefront_explorer,
+]
+
+
+@pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
+def test_builds_headless_with_a_figure_and_a_status(build):
+    w = build()
+    assert isinstance(w, widgets.Explorer)
+    assert w.sliders is w.controls and len(w.controls) >= 4
+    assert w.out in w.children and w.status in w.children
+    _healthy(w)
+    assert w.message  # a sentence describing the result
+
+
+@pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
+def test_first_slider_one_step_redraws_the_same_figure(build):
+    """What the browser test does: one keyboard step of the first slider."""
+    w = build()
+    fig = w.fig
+    before = _png(w)
+    name, slider = next((k, c) for k, c in w.controls.items() if hasattr(c, "step"))
+    step = slider.step if slider.value < slider.max else -slider.step
+    slider.value = slider.value + step
+    assert _png(w) != before, name
+    assert w.fig is fig
+    for _ in range(3):
+        w.update()
+    assert w.fig is fig
+
+
+# --------------------------------------------------------------------------- arm explorer
+
+
+def test_arm_explorer_pose_and_both_elbows():
+    w = widgets.arm_explorer()
+    _set(w, alpha_deg=90, beta_deg=90, l1=35, l2=35)
+    _healthy(w)
+    arm = Arm(35, 35, base=SC.arm.base)
+    elbow, tip = arm.forward(np.pi / 2, np.pi / 2)
+    np.testing.assert_allclose(_xy(w.pose_line), [arm.base, elbow, tip], atol=1e-9)
+    x, y = w.controls["x"].value, w.controls["y"].value
+    for line in (w.up_line, w.down_line):
+        assert line.get_visible()
+        np.testing.assert_allclose(_xy(line)[-1], [x, y], atol=1e-6)
+    assert w.up_line.get_linestyle() == "-" and w.down_line.get_linestyle() == "--"
+    assert "elbow up" in w.message and "elbow down" in w.message
+
+
+def test_arm_explorer_unreachable_target_then_recovers():
+    w = widgets.arm_explorer()
+    _set(w, l1=30, l2=30)
+    xmin, xmax, ymin, ymax = SC.workspace.bounds
+    far = max(
+        ((x, y) for x in (xmin, xmax) for y in (ymin, ymax)),
+        key=lambda p: np.hypot(p[0] - SC.arm.base[0], p[1] - SC.arm.base[1]),
+    )
+    assert np.hypot(far[0] - SC.arm.base[0], far[1] - SC.arm.base[1]) > 60
+    _set(w, x=far[0], y=far[1])
+    _problem(w, "unreachable", "reaches")
+    assert not w.up_line.get_visible() and not w.down_line.get_visible()
+    assert w.pose_line.get_visible()  # the forward pose still shows
+    # the base itself is too close for unequal links
+    _set(w, l1=40, l2=20, x=SC.arm.base[0], y=SC.arm.base[1] + 5)
+    _problem(w, "unreachable")
+    _set(w, l1=35, l2=35, x=SC.goal[0], y=SC.goal[1])
+    _healthy(w)
+    assert w.up_line.get_visible()
+
+
+def test_arm_explorer_zero_length_link_then_recovers():
+    w = widgets.arm_explorer()
+    w.controls["l2"].value = 0
+    _problem(w, "l2", "length 0")
+    assert not w.pose_line.get_visible()
+    w.controls["l2"].value = 35
+    _healthy(w)
+    w.controls["l1"].value = 0
+    _problem(w, "l1")
+    w.controls["l1"].value = 20
+    _healthy(w)
+
+
+def test_arm_explorer_edge_values():
+    w = widgets.arm_explorer()
+    for name in ("alpha_deg", "beta_deg"):
+        for v in (w.controls[name].min, w.controls[name].max):
+            w.controls[name].value = v
+            assert not w.message.startswith("Unexpected")
+    _set(w, l1=35, l2=35)
+    base = SC.arm.base
+    assert base[1] + 70 <= SC.workspace.bounds[3]
+    _set(w, x=base[0], y=base[1] + 70)  # on the outer circle: stretched, one solution twice
+    _healthy(w)
+    np.testing.assert_allclose(_xy(w.up_line), _xy(w.down_line), atol=1e-6)
+
+
+# --------------------------------------------------------------------------- C-space explorer
+
+
+def test_cspace_explorer_image_is_the_cspace_of_the_controls():
+    w = widgets.cspace_explorer()
+    _set(w, resolution_deg=4.0, radius=10.0)
+    _healthy(w)
+    cs = build_cspace(
+        Arm(w.controls["l1"].value, w.controls["l2"].value, base=SC.arm.base),
+        w._workspace(),
+        resolution_deg=4.0,
+    )
+    np.testing.assert_array_equal(np.asarray(w.image.get_array()), cs.occupied.T)
+    assert tuple(w.image.get_extent()) == cs.extent_deg
+    disc = w.obstacle_artists[w.circle_index]
+    assert disc.center == (w.controls["obstacle_x"].value, w.controls["obstacle_y"].value)
+    assert disc.radius == 10.0
+    assert w.message.startswith("C-space 90 x 90 at 4 deg")
+
+
+def test_cspace_explorer_pose_marker_and_collision_state():
+    w = widgets.cspace_explorer()
+    _set(w, alpha_deg=270, beta_deg=0)  # straight down, through the floor
+    _healthy(w)
+    assert _xy(w.marker).tolist() == [[270.0, 0.0]]
+    assert "collides" in w.message
+    q = np.asarray(SC.start_q())
+    _set(w, alpha_deg=round(np.degrees(q[0])), beta_deg=round(np.degrees(q[1])))
+    assert "free" in w.message
+
+
+def test_cspace_explorer_zero_link_then_recovers():
+    w = widgets.cspace_explorer()
+    image_before = np.asarray(w.image.get_array()).copy()
+    w.controls["l1"].value = 0
+    _problem(w, "l1")
+    w.controls["l1"].value = SC.arm.l1
+    _healthy(w)
+    np.testing.assert_array_equal(np.asarray(w.image.get_array()), image_before)
+
+
+def test_cspace_explorer_edge_values():
+    w = widgets.cspace_explorer()
+    _set(w, radius=0.0)
+    _healthy(w)
+    _set(w, obstacle_x=w.controls["obstacle_x"].max, obstacle_y=w.controls["obstacle_y"].min)
+    _healthy(w)
+    _set(w, l1=w.controls["l1"].max, l2=w.controls["l2"].max)  # longer than the box
+    _healthy(w)
+    assert w.cs.occupied.mean() > 0.9  # only folded poses stay inside
+
+
+# --------------------------------------------------------------------------- field explorer
+
+
+def test_field_explorer_redraws_layers_in_place():
+    w = widgets.field_explorer()
+    fig = w.fig
+    n_axes = len(fig.axes)
+    first = w.contours
+    w.controls["eta"].value = w.controls["eta"].value * 2
+    _healthy(w)
+    assert w.contours is not first and first[0].axes is None  # the old layer was removed
+    assert len(w.ax3.collections) == 1  # one surface, not one per change
+    assert len(fig.axes) == n_axes  # no new colour bar per change
+    w.controls["aggregate"].value = "sum"
+    _healthy(w)
+    assert "sum" in w.message
+
+
+def test_field_explorer_impossible_rho0_then_recovers():
+    w = widgets.field_explorer()
+    good = w.controls["rho0_deg"].value
+    w.controls["rho0_deg"].value = 0.0
+    _problem(w, "rho0")
+    w.controls["rho0_deg"].value = good
+    _healthy(w)
+
+
+def test_field_explorer_edge_gains():
+    w = widgets.field_explorer()
+    _set(w, eta=0.0)  # no repulsion: a bowl
+    _healthy(w)
+    _set(w, zeta=0.0)  # nothing at all: flat
+    _healthy(w)
+    _set(w, zeta=w.controls["zeta"].max, eta=w.controls["eta"].max)
+    _healthy(w)
+
+
+# --------------------------------------------------------------------------- planners
+
+
+def _colliding_point(w) -> tuple[float, float]:
+    """A workspace point (on the slider grid) whose start pose collides."""
+    cs = w.cs
+    arm = cs.arm
+    xmin, xmax, ymin, ymax = cs.workspace.bounds
+    elbow = w.controls["start_elbow"].value
+    for ob in cs.workspace.obstacles:
+        if isinstance(ob, Circle):
+            cx, cy = ob.center
+        else:
+            cx, cy = (ob.xmin + ob.xmax) / 2, (ob.ymin + ob.ymax) / 2
+        p = (float(round(cx)), float(round(cy)))
+        try:
+            q = arm.inverse(*p, elbow=elbow)
+        except ValueError:
+            continue
+        if not cs.is_free(np.array(q)):
+            return p
+    for x in np.arange(xmin, xmax + 1):
+        for y in np.arange(ymin, ymax + 1):
+            try:
+                q = arm.inverse(x, y, elbow=elbow)
+            except ValueError:
+                continue
+            if not cs.is_free(np.array(q)):
+                return float(x), float(y)
+    raise AssertionError("no colliding start found")
+
+
+@pytest.mark.parametrize("build", [widgets.descent_explorer, widgets.wavefront_explorer])
+def test_planner_start_and_goal_problems_then_recover(build):
+    w = build()
+    start = (w.controls["start_x"].value, w.controls["start_y"].value)
+    goal = (w.controls["goal_x"].value, w.controls["goal_y"].value)
+    # a start out of reach: the farthest corner of the box
+    xmin, xmax, ymin, ymax = SC.workspace.bounds
+    base = SC.arm.base
+    corner = max(
+        ((x, y) for x in (xmin, xmax) for y in (ymin, ymax)),
+        key=lambda p: np.hypot(p[0] - base[0], p[1] - base[1]),
+    )
+    if np.hypot(corner[0] - base[0], corner[1] - base[1]) > SC.arm.l1 + SC.arm.l2:
+        _set(w, start_x=corner[0], start_y=corner[1])
+        _problem(w, "start", "reach")
+        assert len(w.path_line.get_xdata()) == 0  # no stale path
+        assert _xy(w.ws_start).tolist() == [list(corner)]  # the marker follows the slider
+        _set(w, start_x=start[0], start_y=start[1])
+        _healthy(w)
+    # a start that collides
+    p = _colliding_point(w)
+    _set(w, start_x=p[0], start_y=p[1])
+    _problem(w, "start", "collides")
+    _set(w, start_x=start[0], start_y=start[1])
+    _healthy(w)
+    # a goal that collides
+    _set(w, goal_x=p[0], goal_y=p[1], goal_elbow=w.controls["start_elbow"].value)
+    _problem(w, "goal", "collides")
+    _set(w, goal_x=goal[0], goal_y=goal[1], goal_elbow=SC.goal_elbow)
+    _healthy(w)
+    assert w.result.reached
+
+
+def test_descent_explorer_reports_the_descent():
+    w = widgets.descent_explorer()
+    _healthy(w)
+    r = w.result
+    assert w.message.startswith("descent: reached") == r.reached
+    assert f"{len(r.path) - 1} steps" in w.message
+    # the drawn C-space path is the result's path in degrees (NaN rows only at wraps)
+    x = np.asarray(w.path_line.get_xdata(), dtype=float)
+    finite = x[~np.isnan(x)]
+    np.testing.assert_allclose(finite, np.mod(np.degrees(r.path[:, 0]), 360), atol=1e-9)
+    _, tips = SC.arm.forward(r.path[:, 0], r.path[:, 1])
+    np.testing.assert_allclose(_xy(w.trace), tips)
+
+
+def test_descent_explorer_zero_step_then_recovers():
+    w = widgets.descent_explorer()
+    good = w.controls["step_deg"].value
+    w.controls["step_deg"].value = 0.0
+    _problem(w, "step")
+    w.controls["step_deg"].value = good
+    _healthy(w)
+
+
+def test_descent_explorer_local_minimum_is_reported():
+    lm = scenarios.LOCAL_MINIMUM
+    w = widgets.descent_explorer(lm)
+    assert w.result.status == "local_minimum"
+    assert "local minimum" in w.message
+    assert w.ok  # a result, not an error
+
+
+def _cut_off_start(w) -> tuple[float, float, str] | None:
+    """A workspace start (slider grid) whose pose is free but never reached by the wave."""
+    cs = w.cs
+    goal = np.array(SC.goal_q())
+    grid = wavefront(cs, goal, False)
+    xmin, xmax, ymin, ymax = cs.workspace.bounds
+    for elbow in ("up", "down"):
+        for x in np.arange(xmin, xmax + 1, 2.0):
+            for y in np.arange(ymin, ymax + 1, 2.0):
+                try:
+                    q = np.array(cs.arm.inverse(x, y, elbow=elbow))
+                except ValueError:
+                    continue
+                i, j = cs.cell_of(q)
+                if grid[i, j] == 0:
+                    return float(x), float(y), elbow
+    return None
+
+
+def test_wavefront_explorer_unreachable_by_the_wave_then_recovers():
+    w = widgets.wavefront_explorer()
+    _set(w, wrap=False)
+    found = _cut_off_start(w)
+    if found is None:
+        pytest.skip("every free start pose of this scenario is reached by the wave")
+    x, y, elbow = found
+    _set(w, start_x=x, start_y=y, start_elbow=elbow)
+    _problem(w, "never reaches")
+    assert w.result.status == "unreachable"
+    _set(w, start_x=SC.start[0], start_y=SC.start[1], start_elbow=SC.start_elbow)
+    _healthy(w)
+
+
+def test_wavefront_explorer_wrap_and_corner_cutting():
+    w = widgets.wavefront_explorer()
+    plain = len(w.result.path)
+    grid_before = np.asarray(w.wave_image.get_array()).copy()
+    _set(w, wrap=True)
+    _healthy(w)
+    assert len(w.result.path) <= plain  # the torus has every plain path and more
+    _set(w, corner_cutting=False)
+    _healthy(w)
+    assert len(w.result.path) >= 1
+    _set(w, wrap=False, corner_cutting=True)
+    _healthy(w)
+    np.testing.assert_array_equal(np.asarray(w.wave_image.get_array()), grid_before)
+    assert len(w.result.path) == plain
+    assert "grid steps" in w.message
