@@ -346,10 +346,12 @@ def start_chromium(executable: str, home: Path) -> Chromium:
 
 
 # ---------------------------------------------------------------- in the browser
+# the status bar's kernel item ("Python 3 (ipykernel) | Idle") and any open dialog
 _STATUS_JS = """() => {
   const bar = document.querySelector('#jp-main-statusbar');
+  const kernel = (bar ? bar.innerText : '').split('\\n').filter(s => s.includes('|'));
   const dialog = document.querySelector('.jp-Dialog');
-  return {bar: bar ? bar.innerText : '', dialog: dialog ? dialog.innerText : null};
+  return {bar: kernel.join(' '), dialog: dialog ? dialog.innerText : null};
 }"""
 
 _NOT_READY = re.compile(r"No Kernel|Connecting|Initializing|Starting|Restarting|Unknown|Busy")
@@ -463,7 +465,8 @@ def run_all(page, nb: dict, timeout: float) -> list[dict]:
 
     Returns the cell records of ``_CELLS_JS`` at that moment.
     """
-    page.evaluate("() => window.jupyterapp.commands.execute('runmenu:run-all')")
+    # not awaited: the command's promise settles only when every cell has run
+    page.evaluate("() => { window.jupyterapp.commands.execute('runmenu:run-all'); }")
     expect = [
         i for i, c in enumerate(nb["cells"]) if c["cell_type"] == "code" and _source(c).strip()
     ]
