@@ -411,8 +411,9 @@ def _check(name: str) -> Callable[[Callable[..., str]], Callable[..., CheckResul
                 result = CheckResult(
                     name,
                     "todo",
-                    f"`{name}` still raises NotImplementedError; replace that line with your "
-                    "code, then run its cell and this one again.",
+                    f"`{name}` still raises NotImplementedError (itself or in a function it "
+                    "calls); replace that line with your code, then run its cell and this "
+                    "one again.",
                 )
             except _Fail as exc:
                 text = str(exc)
