@@ -65,6 +65,8 @@ __all__ = [
 DPI = 80
 
 _PROBLEM_STYLE = "color:#b00020"
+_LABEL_WIDTH = "9em"
+_CONTROL_WIDTH = "25em"
 
 
 class Problem(ValueError):
@@ -93,8 +95,8 @@ def _slider(
         description=description,
         continuous_update=continuous,
         readout_format=fmt,
-        style={"description_width": "7em"},
-        layout=W.Layout(width="19em"),
+        style={"description_width": _LABEL_WIDTH},
+        layout=W.Layout(width=_CONTROL_WIDTH),
     )
 
 
@@ -103,7 +105,7 @@ def _toggle(description: str, options: list[str], value: str) -> W.ToggleButtons
         options=options,
         value=value,
         description=description,
-        style={"description_width": "7em", "button_width": "4.5em"},
+        style={"description_width": _LABEL_WIDTH, "button_width": "5em"},
     )
 
 
@@ -148,7 +150,7 @@ class Explorer(W.VBox):
         self,
         controls: dict[str, W.Widget],
         fig: Figure,
-        columns: int = 2,
+        columns: Sequence[Sequence[str]] | None = None,
         dynamic: Sequence[Artist] = (),
     ) -> None:
         self.controls = dict(controls)
@@ -164,8 +166,12 @@ class Explorer(W.VBox):
         self._layer_cache = None
         self.animate(*dynamic)
         widgets = list(self.controls.values())
-        per = -(-len(widgets) // columns)
-        boxes = [W.VBox(widgets[k : k + per]) for k in range(0, len(widgets), per)]
+        if columns is None:
+            columns = [list(self.controls)]
+        placed = [name for col in columns for name in col]
+        if sorted(placed) != sorted(self.controls):
+            raise ValueError(f"columns {columns!r} must place each control once")
+        boxes = [W.VBox([self.controls[name] for name in col]) for col in columns]
         super().__init__([W.HBox(boxes), self.status, self.out])
         for w in widgets:
             w.observe(self._changed, names="value")
@@ -327,7 +333,8 @@ class _ArmExplorer(Explorer):
         (self.target,) = ax.plot([], [], "x", color="C3", markersize=10, mew=2, label="target")
         ax.legend(loc="upper right", fontsize="x-small", framealpha=0.85)
         dynamic = [*self.reach, self.pose_line, self.up_line, self.down_line, self.target]
-        super().__init__(controls, fig, columns=2, dynamic=dynamic)
+        columns = [["alpha_deg", "beta_deg", "l1", "l2"], ["x", "y"]]
+        super().__init__(controls, fig, columns=columns, dynamic=dynamic)
         self.update()
 
     def _compute(self) -> str:
@@ -443,8 +450,8 @@ class _CSpaceExplorer(Explorer):
                 options=[(f"{r:g}", r) for r in _resolutions(scenario.resolution_deg)],
                 value=float(scenario.resolution_deg),
                 description="resolution (deg)",
-                style={"description_width": "7em"},
-                layout=W.Layout(width="19em"),
+                style={"description_width": _LABEL_WIDTH},
+                layout=W.Layout(width=_CONTROL_WIDTH),
             ),
             "alpha_deg": _slider("pose alpha (deg)", _deg(q0[0]), 0, 360, 1, continuous=True),
             "beta_deg": _slider("pose beta (deg)", _deg(q0[1]), 0, 360, 1, continuous=True),
@@ -463,7 +470,11 @@ class _CSpaceExplorer(Explorer):
         self.ax_cs.set_title("C-space")
         self._cache: dict[tuple, CSpace] = {}
         dynamic = [*self.obstacle_artists, self.arm_line, self.marker]
-        super().__init__(controls, fig, columns=2, dynamic=dynamic)
+        columns = [
+            ["l1", "l2", "obstacle_x", "obstacle_y", "radius"],
+            ["resolution_deg", "alpha_deg", "beta_deg"],
+        ]
+        super().__init__(controls, fig, columns=columns, dynamic=dynamic)
         self.layer(self.image)
         self.update()
 
@@ -594,7 +605,8 @@ class _FieldExplorer(Explorer):
         # drawn at most about 45 x 45 (surface) and 180 x 180 (contours): fast, and enough
         n = self.cs.n
         self.strides = (max(1, round(n / 45)), max(1, n // 180))
-        super().__init__(controls, fig, columns=2, dynamic=[self.goal_marker])
+        columns = [["zeta", "eta", "rho0_deg"], ["aggregate"]]
+        super().__init__(controls, fig, columns=columns, dynamic=[self.goal_marker])
         # lay out with wide tick labels (6 characters), so later ones fit
         self.mappable.set_clim(0, 0.0125)
         self.ax3.set_zlim(0, 0.0125)
@@ -720,6 +732,11 @@ class _PlannerExplorer(Explorer):
         )
         return controls, fig
 
+    @staticmethod
+    def _columns(extra: dict[str, W.Widget]) -> list[list[str]]:
+        ends = ["start_x", "start_y", "start_elbow", "goal_x", "goal_y", "goal_elbow"]
+        return [ends, list(extra)]
+
     def _draw_map(self) -> None:  # the C-space picture under the path
         raise NotImplementedError
 
@@ -791,7 +808,7 @@ class _DescentExplorer(_PlannerExplorer):
             "step_deg": _gain_slider("step (deg)", float(np.degrees(scenario.step)), fmt=".2f"),
         }
         controls, fig = self._setup(scenario, extra)
-        super().__init__(controls, fig, columns=2, dynamic=self._path_artists())
+        super().__init__(controls, fig, columns=self._columns(extra), dynamic=self._path_artists())
         self.update()
 
     def _draw_map(self) -> None:
@@ -856,7 +873,7 @@ class _WavefrontExplorer(_PlannerExplorer):
         controls, fig = self._setup(scenario, extra)
         self._waves: dict[tuple, np.ndarray] = {}
         self._shown: np.ndarray | None = None
-        super().__init__(controls, fig, columns=2, dynamic=self._path_artists())
+        super().__init__(controls, fig, columns=self._columns(extra), dynamic=self._path_artists())
         self.wave_image.set_clim(2, 10000)  # lay out with wide tick labels, so later ones fit
         self.lay_out()
         self.layer(self.bg_image, self.wave_image, self.cbar_ax)
