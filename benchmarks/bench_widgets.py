@@ -41,7 +41,7 @@ CASES = [
     ("field", "aggregate", "field grid (max <-> sum)", ["sum", "max"]),
     ("descent", "start_x", "descent from a new start", np.arange(15.0, 25.0, 0.5)),
     ("descent", "zeta", "new field and descent", None),
-    ("wavefront", "goal_x", "wave and path to a new goal", np.arange(55.0, 65.0, 0.5)),
+    ("wavefront", "goal_x", "wave and path to a new goal", np.arange(45.0, 75.0, 1.5)),
     ("wavefront", "start_x", "path from a new start", np.arange(15.0, 25.0, 0.5)),
 ]
 
