@@ -402,7 +402,9 @@ def draw_cspace(
 # --------------------------------------------------------------------------- potential field
 
 
-def clip_potential(potential: ArrayLike, clip: float | None = None, *, percentile: float = 90):
+def clip_potential(
+    potential: ArrayLike, clip: float | None = None, *, percentile: float = 90
+) -> tuple[NDArray[np.float64], float]:
     """The potential with ``inf`` and huge values cut to a ceiling, for plotting.
 
     Near an obstacle the repulsive term grows without bound and occupied cells are ``inf``;
