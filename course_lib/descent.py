@@ -10,10 +10,14 @@ every step, in this order:
 2. ``"reached"``: the new ``q`` is within ``tol`` (default ``step``) of the goal.
 3. ``"local_minimum"``: the descent is not making progress. The rule: after at least
    ``window`` steps, the net displacement over the last ``window`` steps is less than
-   ``min_progress * window * step`` (defaults 10 steps and 0.3, i.e. less than three
-   steps' worth of travel in ten). Stepping back and forth around a minimum of the
-   potential, which is what a fixed step does there, moves at most about one step net.
-   Also ``"local_minimum"``, without stepping, when the force is exactly zero.
+   ``min_progress * window * step`` (defaults 20 steps and 0.1: less than two steps'
+   worth of net travel in twenty). Stepping back and forth around a minimum of the
+   potential, which is what a fixed step does there, moves about one step net at most;
+   sliding slowly along an obstacle at more than a tenth of a step per step is still
+   progress. (In a candidate workspace, disc at ``(40, 55)``, a window of 10 with 0.3
+   stopped ``PATH_1`` 0.8 rad short while it was still sliding along the obstacle; with
+   20 and 0.1 it reached the goal.) Also ``"local_minimum"``, without stepping, when the
+   force is exactly zero.
 
 If none fires within ``max_iters`` steps the status is ``"max_iterations"``. So the
 descent never hangs and never says ``"reached"`` farther than ``tol`` from the goal. A start
@@ -24,8 +28,12 @@ see :mod:`course_lib.potential`). Only the collision test takes angles modulo ``
 since it asks the arm.
 
 The force is the field's exact :meth:`PotentialField.force` (a KD-tree look-up of the
-obstacle points within ``rho0``), in both :func:`gradient_descent` and
-:func:`descent_outcomes`, which share one stepping routine, so their results agree exactly.
+obstacle points within ``rho0``, skipped for configurations provably farther than ``rho0``
+from every obstacle point), not an interpolation of :meth:`PotentialField.grid`. Both
+:func:`gradient_descent` and :func:`descent_outcomes` use one stepping routine, so their
+results agree exactly. Exact evaluation is fast enough: every free cell of a 2 deg C-space
+(about 11,000 starts) descends in about 0.35 s with ``"max"`` and 1.5 s with ``"sum"``
+(``benchmarks/bench_field_descent.py``).
 """
 
 from __future__ import annotations
