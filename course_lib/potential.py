@@ -87,6 +87,9 @@ class PotentialField:
 
     Notes
     -----
+    Distances are Euclidean on the plain ``(alpha, beta)`` plane of the sample coordinates;
+    the grid is not treated as periodic (see the module docstring).
+
     Where ``q`` lies exactly on an obstacle sample (``rho_k == 0``) the potential is
     ``inf`` and the force is undefined; :meth:`force` returns ``(0, 0)`` there, and so does
     :meth:`grid` in every occupied cell (whose potential is ``inf``). Away from the
