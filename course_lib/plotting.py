@@ -673,8 +673,8 @@ def draw_wavefront(
         drawn.append(
             ax.legend(
                 handles=handles,
-                loc="lower left",
-                bbox_to_anchor=(0.0, 1.01),
+                loc="upper center",
+                bbox_to_anchor=(0.5, -0.13),  # below the axis label, clear of any title
                 ncols=2,
                 fontsize="small",
                 borderaxespad=0.0,
