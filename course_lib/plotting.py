@@ -864,6 +864,7 @@ def animate_path(
     interval: int = 50,
     max_frames: int = 60,
     figsize: tuple[float, float] = (5.0, 5.0),
+    dpi: float = 72,
 ) -> animation.FuncAnimation:
     """An animation of the arm following a C-space path through its workspace.
 
@@ -884,6 +885,9 @@ def animate_path(
         Upper bound on the number of frames.
     figsize : (float, float)
         Figure size in inches.
+    dpi : float
+        Resolution of each frame; every frame is stored as a PNG in the notebook, so the
+        default is modest (about 20 KB a frame at the default size).
 
     Returns
     -------
@@ -908,8 +912,9 @@ def animate_path(
     idx = _pose_indices(len(p), max_frames)
     xy = arm_xy(arm, p[idx])
     _, tips = arm.forward(p[:, 0], p[:, 1])
-    fig, ax = plt.subplots(figsize=figsize)
+    fig, ax = plt.subplots(figsize=figsize, dpi=dpi)
     draw_workspace(workspace, ax=ax, arm=arm, start=tips[0], goal=tips[-1])
+    fig.tight_layout()  # keep the axis labels inside small figures
     (trace,) = ax.plot([], [], color=PATH_COLOR, linewidth=1.5, zorder=3)
     (link,) = ax.plot([], [], color=ARM_COLOR, linewidth=3.0, marker="o", markersize=6, zorder=4)
     tip_idx = idx
