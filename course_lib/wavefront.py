@@ -260,12 +260,30 @@ def _step_choice(cands: list[int], prev: int | None, to_goal: tuple[int, int]) -
     return min(cands, key=key)
 
 
+def _given_labels(cspace: CSpace, goal_cell: int, labels: ArrayLike) -> NDArray[np.int_]:
+    """Flattened ``labels`` plus the blocked sentinel, after checking they fit the grid."""
+    lab = np.asarray(labels)
+    n = cspace.n
+    if lab.shape != (n, n) or not np.issubdtype(lab.dtype, np.integer):
+        raise ValueError(
+            f"labels must be an integer ({n}, {n}) wave grid, got {lab.dtype} {lab.shape}"
+        )
+    flat = lab.ravel()
+    if flat[goal_cell] != 2 or np.count_nonzero(flat == 2) != 1:
+        raise ValueError("labels were computed for another goal: the goal's cell is not the only 2")
+    if not np.array_equal(flat == 1, cspace.occupied.ravel()):
+        raise ValueError("labels were computed for another C-space: their 1s are not its obstacles")
+    return np.concatenate([flat, [1]])
+
+
 def wavefront_path(
     cspace: CSpace,
     start: ArrayLike,
     goal: ArrayLike,
     wrap: bool = False,
     corner_cutting: bool = True,
+    *,
+    labels: ArrayLike | None = None,
 ) -> PlanResult:
     """Plan from ``start`` to ``goal`` by walking down the wave-front labels.
 
@@ -288,6 +306,10 @@ def wavefront_path(
     corner_cutting : bool
         When False, no diagonal step between two occupied orthogonal neighbours, in the
         labelling (:func:`wavefront` with the same setting) as in the walk.
+    labels : array_like of int, shape (N, N), keyword-only
+        The grid ``wavefront(cspace, goal, wrap, corner_cutting=corner_cutting)`` already
+        computed for this goal, to plan from many starts without labelling again (an
+        addition to the course's API). Checked against the goal cell and the obstacles.
 
     Returns
     -------
@@ -304,7 +326,8 @@ def wavefront_path(
     Raises
     ------
     ValueError
-        If the start's or the goal's cell is occupied.
+        If the start's or the goal's cell is occupied, or ``labels`` do not belong to this
+        C-space and goal.
 
     Examples
     --------
@@ -318,6 +341,9 @@ def wavefront_path(
     [(3, 1), (4, 2), (5, 3), (4, 4), (3, 5)]
     >>> wavefront_path(cs, cs.q_of(3, 1), cs.q_of(3, 5), wrap=True).iterations
     2
+    >>> wave = wavefront(cs, cs.q_of(3, 5))
+    >>> wavefront_path(cs, cs.q_of(0, 0), cs.q_of(3, 5), labels=wave).iterations  # via (0, 3)
+    6
     """
     _check_cspace(cspace)
     start_q = _config("start", start)
@@ -326,7 +352,10 @@ def wavefront_path(
     start_cell = _free_cell(cspace, "start", start_q)
     goal_cell = _free_cell(cspace, "goal", goal_q)
     table = _graph(cspace, wrap, corner_cutting)
-    lab = _labels(cspace, goal_cell, table)
+    if labels is None:
+        lab = _labels(cspace, goal_cell, table)
+    else:
+        lab = _given_labels(cspace, goal_cell, labels)
 
     value = int(lab[start_cell])
     if value == 0:

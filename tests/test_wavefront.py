@@ -340,3 +340,29 @@ def test_check_path_validates_its_input():
             check_path(ARM, DISC, bad_path)
     with pytest.raises(ValueError, match="max_step_deg"):
         check_path(ARM, DISC, good, max_step_deg=1e-7)
+
+
+def test_given_labels_give_the_same_paths_and_are_checked():
+    rng = np.random.default_rng(7)
+    occ = rng.random((25, 25)) < 0.25
+    occ[12, 12] = False
+    cs = CSpace.from_occupancy(occ)
+    goal = cs.q_of(12, 12)
+    for wrap in (False, True):
+        for cut in (True, False):
+            wave = wavefront(cs, goal, wrap, corner_cutting=cut)
+            for i, j in zip(*np.nonzero(~occ)):
+                a = wavefront_path(cs, cs.q_of(i, j), goal, wrap, cut)
+                b = wavefront_path(cs, cs.q_of(i, j), goal, wrap, cut, labels=wave)
+                assert a.status == b.status
+                np.testing.assert_array_equal(a.path, b.path)
+    free = np.argwhere(~occ)
+    other_goal = cs.q_of(*free[0])
+    with pytest.raises(ValueError, match="another goal"):
+        wavefront_path(cs, cs.q_of(*free[1]), goal, labels=wavefront(cs, other_goal))
+    with pytest.raises(ValueError, match="another C-space"):
+        bad = wavefront(cs, goal)
+        bad[bad == 1] = 0
+        wavefront_path(cs, cs.q_of(*free[1]), goal, labels=bad)
+    with pytest.raises(ValueError, match="wave grid"):
+        wavefront_path(cs, cs.q_of(*free[1]), goal, labels=np.zeros((3, 3), dtype=int))
