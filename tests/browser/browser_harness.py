@@ -73,7 +73,8 @@ KERNELSPEC = {
 
 _WIDGET_SOURCE = re.compile(
     r"^\s*(?:import\s+ipywidgets|from\s+ipywidgets\b"
-    r"|from\s+course_lib\s+import\s+(?:[^\n#]*[\s,(])?widgets\b)"
+    r"|from\s+course_lib\s+import\s+(?:[^\n#]*[\s,(])?widgets\b"
+    r"|from\s+course_lib\s+import\s*\([^)]*\bwidgets\b)"
     r"|\bcourse_lib\.widgets\b",
     re.MULTILINE,
 )
@@ -100,6 +101,8 @@ def has_explorer(nb: dict) -> bool:
     >>> has_explorer(cell(["import numpy as np\\n", "from ipywidgets import interact"]))
     True
     >>> has_explorer(cell("import course_lib.widgets as cw"))
+    True
+    >>> has_explorer(cell("from course_lib import (\\n    plotting,\\n    widgets,\\n)"))
     True
     >>> has_explorer(cell("import numpy as np\\nfrom course_lib import plotting"))
     False
