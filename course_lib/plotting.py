@@ -74,6 +74,12 @@ def _new_axes(ax: Axes | None, *, projection: str | None = None, figsize=None) -
     return fig.add_subplot(projection=projection)
 
 
+def _style_workspace_axes(ax: Axes) -> None:
+    ax.set_aspect("equal")
+    ax.set_xlabel(X_LABEL)
+    ax.set_ylabel(Y_LABEL)
+
+
 def _style_cspace_axes(ax: Axes, cspace: CSpace) -> None:
     lo, hi = cspace.extent_deg[:2]
     ax.set_xlim(lo, hi)
@@ -211,9 +217,7 @@ def draw_workspace(
     my = 0.05 * (ymax - ymin)
     ax.set_xlim(xmin - mx, xmax + mx)
     ax.set_ylim(ymin - my, ymax + my)
-    ax.set_aspect("equal")
-    ax.set_xlabel(X_LABEL)
-    ax.set_ylabel(Y_LABEL)
+    _style_workspace_axes(ax)
     if legend and len(drawn) > 1:
         drawn.append(ax.legend(loc="upper right", fontsize="small", framealpha=0.85))
     return drawn
@@ -326,9 +330,7 @@ def draw_arm(
         )
         drawn.append(line)
     if new:
-        ax.set_aspect("equal")
-        ax.set_xlabel(X_LABEL)
-        ax.set_ylabel(Y_LABEL)
+        _style_workspace_axes(ax)
     return drawn
 
 
@@ -850,9 +852,7 @@ def draw_path_workspace(
     if len(idx):
         drawn += draw_arm(arm, p[idx], ax=ax, fade=True)
     if new:
-        ax.set_aspect("equal")
-        ax.set_xlabel(X_LABEL)
-        ax.set_ylabel(Y_LABEL)
+        _style_workspace_axes(ax)
     return drawn
 
 
