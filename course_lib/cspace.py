@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import number
 from .geometry import Workspace
 from .kinematics import Arm
 
@@ -38,12 +39,7 @@ def grid_size(resolution_deg: float) -> int:
     >>> grid_size(1.0), grid_size(0.25), grid_size(0.7)
     (360, 1440, 514)
     """
-    try:
-        r = float(resolution_deg)
-    except (TypeError, ValueError):
-        raise ValueError(f"resolution_deg must be a number, got {resolution_deg!r}") from None
-    if not np.isfinite(r) or r <= 0:
-        raise ValueError(f"resolution_deg must be a positive number of degrees, got {r!r}")
+    r = number("resolution_deg", resolution_deg, low=0, strict=True, unit="degrees")
     n = int(round(360.0 / r))
     if n < 3:
         raise ValueError(f"resolution_deg={r:g} gives {n} samples per joint; use at most 120")

@@ -38,11 +38,10 @@ results agree exactly. Exact evaluation is fast enough: every free cell of a 2 d
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import number
 from .potential import PotentialField
 from .result import PlanResult
 
@@ -66,24 +65,15 @@ def _check_args(
 ) -> tuple[float, int, float, int, float]:
     if not isinstance(field, PotentialField):
         raise ValueError(f"field must be a PotentialField, got {type(field).__name__}")
-    try:
-        step = float(step)
-    except (TypeError, ValueError):
-        raise ValueError(f"step must be a number of radians, got {step!r}") from None
-    if not math.isfinite(step) or step <= 0:
-        raise ValueError(f"step must be a positive finite number of radians, got {step!r}")
+    step = number("step", step, low=0, strict=True, unit="radians")
     if isinstance(max_iters, bool) or not isinstance(max_iters, (int, np.integer)):
         raise ValueError(f"max_iters must be an integer >= 0, got {max_iters!r}")
     if max_iters < 0:
         raise ValueError(f"max_iters must be >= 0, got {max_iters!r}")
-    tol = step if tol is None else float(tol)
-    if not math.isfinite(tol) or tol < 0:
-        raise ValueError(f"tol must be a finite number of radians >= 0, got {tol!r}")
+    tol = step if tol is None else number("tol", tol, low=0, unit="radians")
     if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
         raise ValueError(f"window must be an integer >= 1, got {window!r}")
-    min_progress = float(min_progress)
-    if not (0 <= min_progress <= 1):
-        raise ValueError(f"min_progress must be in [0, 1], got {min_progress!r}")
+    min_progress = number("min_progress", min_progress, low=0, high=1)
     return step, int(max_iters), tol, int(window), min_progress
 
 

@@ -16,17 +16,9 @@ from typing import Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import number
+
 __all__ = ["Circle", "Rectangle", "Workspace", "Obstacle"]
-
-
-def _finite(name: str, value: float) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return v
 
 
 def _split(p: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray]:
@@ -105,8 +97,8 @@ class Circle:
             cx, cy = self.center
         except (TypeError, ValueError):
             raise ValueError(f"center must be a pair (x, y), got {self.center!r}") from None
-        object.__setattr__(self, "center", (_finite("center x", cx), _finite("center y", cy)))
-        r = _finite("radius", self.radius)
+        object.__setattr__(self, "center", (number("center x", cx), number("center y", cy)))
+        r = number("radius", self.radius)
         if r < 0:
             raise ValueError(f"radius must be >= 0, got {self.radius!r}")
         object.__setattr__(self, "radius", r)
@@ -157,7 +149,7 @@ class Rectangle:
 
     def __post_init__(self) -> None:
         for name in ("xmin", "xmax", "ymin", "ymax"):
-            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+            object.__setattr__(self, name, number(name, getattr(self, name)))
         if self.xmin > self.xmax:
             raise ValueError(f"xmin ({self.xmin:g}) must not exceed xmax ({self.xmax:g})")
         if self.ymin > self.ymax:
@@ -233,7 +225,7 @@ class Workspace:
                 f"bounds must be (xmin, xmax, ymin, ymax), got {self.bounds!r}"
             ) from None
         for name, v in zip(("xmin", "xmax", "ymin", "ymax"), (xmin, xmax, ymin, ymax)):
-            _finite(f"bounds {name}", v)
+            number(f"bounds {name}", v)
         if not (xmin < xmax and ymin < ymax):
             raise ValueError(f"bounds need xmin < xmax and ymin < ymax, got {self.bounds!r}")
         object.__setattr__(self, "bounds", (xmin, xmax, ymin, ymax))

@@ -18,6 +18,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import number
+
 __all__ = ["Arm", "UnreachableError"]
 
 TWO_PI = 2.0 * np.pi
@@ -29,16 +31,6 @@ _BOUNDARY_RTOL = 1e-9
 
 class UnreachableError(ValueError):
     """A target point lies outside the annulus the arm can reach."""
-
-
-def _check_length(name: str, value: float) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} must be a positive finite length, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -65,8 +57,8 @@ class Arm:
     base: tuple[float, float] = field(default=(0.0, 0.0))
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "l1", _check_length("l1", self.l1))
-        object.__setattr__(self, "l2", _check_length("l2", self.l2))
+        object.__setattr__(self, "l1", number("l1", self.l1, low=0, strict=True, unit="a length"))
+        object.__setattr__(self, "l2", number("l2", self.l2, low=0, strict=True, unit="a length"))
         try:
             bx, by = (float(c) for c in self.base)
         except (TypeError, ValueError):

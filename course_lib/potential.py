@@ -40,25 +40,12 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import ndimage, signal
 from scipy.spatial import cKDTree
 
+from ._validate import number
 from .cspace import CSpace
 
 __all__ = ["PotentialField"]
 
 Aggregate = Literal["max", "sum"]
-
-
-def _nonnegative(name: str, value: float, *, positive: bool = False) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    if positive and v <= 0:
-        raise ValueError(f"{name} must be > 0 (radians), got {value!r}")
-    if v < 0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
-    return v
 
 
 class PotentialField:
@@ -144,9 +131,9 @@ class PotentialField:
             raise ValueError(f"cspace must be a CSpace, got {type(cspace).__name__}")
         if aggregate not in ("max", "sum"):
             raise ValueError(f'aggregate must be "max" or "sum", got {aggregate!r}')
-        zeta = _nonnegative("zeta", zeta)
-        eta = _nonnegative("eta", eta)
-        rho0 = _nonnegative("rho0", rho0, positive=True)
+        zeta = number("zeta", zeta, low=0)
+        eta = number("eta", eta, low=0)
+        rho0 = number("rho0", rho0, low=0, strict=True, unit="radians")
         try:
             g = np.array(goal, dtype=float)
         except (TypeError, ValueError):

@@ -57,6 +57,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ._validate import number
 from .cspace import CSpace, build_cspace, grid_size
 from .descent import gradient_descent
 from .geometry import Circle, Workspace
@@ -106,17 +107,6 @@ def _pair(name: str, value: Any) -> tuple[float, float]:
     if not (math.isfinite(x) and math.isfinite(y)):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return x, y
-
-
-def _number(name: str, value: Any, *, positive: bool) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v < 0 or (positive and v == 0):
-        need = "> 0" if positive else ">= 0"
-        raise ValueError(f"{name} must be finite and {need}, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -179,7 +169,8 @@ class Scenario:
             if getattr(self, name) not in ("up", "down"):
                 raise ValueError(f'{name} must be "up" or "down", got {getattr(self, name)!r}')
         for name, positive in (("zeta", False), ("eta", False), ("rho0", True), ("step", True)):
-            object.__setattr__(self, name, _number(name, getattr(self, name), positive=positive))
+            value = number(name, getattr(self, name), low=0, strict=positive)
+            object.__setattr__(self, name, value)
         grid_size(self.resolution_deg)  # raises ValueError for a bad resolution
         object.__setattr__(self, "resolution_deg", float(self.resolution_deg))
         if self.aggregate not in ("max", "sum"):

@@ -22,6 +22,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._validate import number
 from .cspace import CSpace, collides
 from .geometry import Workspace
 from .kinematics import Arm
@@ -436,12 +437,7 @@ def check_path(
         raise ValueError(f"arm must be an Arm, got {arm!r}")
     if not isinstance(workspace, Workspace):
         raise ValueError(f"workspace must be a Workspace, got {workspace!r}")
-    try:
-        step = float(max_step_deg)
-    except (TypeError, ValueError):
-        raise ValueError(f"max_step_deg must be a number, got {max_step_deg!r}") from None
-    if not np.isfinite(step) or step <= 0:
-        raise ValueError(f"max_step_deg must be a positive number of degrees, got {step!r}")
+    step = number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
     try:
         p = np.array(path, dtype=float)
     except (TypeError, ValueError):
