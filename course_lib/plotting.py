@@ -74,6 +74,12 @@ def _new_axes(ax: Axes | None, *, projection: str | None = None, figsize=None) -
     return fig.add_subplot(projection=projection)
 
 
+def _patch_legend(ax: Axes, colours: dict[str, str], **placement) -> Artist:
+    """A small legend of colour patches, edged grey so light colours still show."""
+    handles = [patches.Patch(facecolor=c, edgecolor="0.5", label=n) for n, c in colours.items()]
+    return ax.legend(handles=handles, fontsize="small", borderaxespad=0.0, **placement)
+
+
 def _style_workspace_axes(ax: Axes) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel(X_LABEL)
@@ -385,19 +391,8 @@ def draw_cspace(
     _style_cspace_axes(ax, cspace)
     drawn: list[Artist] = [im]
     if legend:
-        handles = [
-            patches.Patch(facecolor=FREE_COLOR, label="free"),
-            patches.Patch(facecolor=OCCUPIED_COLOR, edgecolor="0.5", label="occupied"),
-        ]
-        drawn.append(
-            ax.legend(
-                handles=handles,
-                loc="upper left",
-                bbox_to_anchor=(1.02, 1.0),
-                fontsize="small",
-                borderaxespad=0.0,
-            )
-        )
+        colours = {"free": FREE_COLOR, "occupied": OCCUPIED_COLOR}
+        drawn.append(_patch_legend(ax, colours, loc="upper left", bbox_to_anchor=(1.02, 1.0)))
     return drawn
 
 
@@ -668,19 +663,10 @@ def draw_wavefront(
         cbar = ax.figure.colorbar(wave, ax=ax, label="wave value (steps to goal + 2)", shrink=0.9)
         drawn.append(cbar.ax)
     if legend:
-        handles = [
-            patches.Patch(facecolor=WAVE_OBSTACLE_COLOR, label="obstacle"),
-            patches.Patch(facecolor=WAVE_UNREACHED_COLOR, edgecolor="0.5", label="unreached"),
-        ]
+        colours = {"obstacle": WAVE_OBSTACLE_COLOR, "unreached": WAVE_UNREACHED_COLOR}
+        # below the axis label, clear of any title
         drawn.append(
-            ax.legend(
-                handles=handles,
-                loc="upper center",
-                bbox_to_anchor=(0.5, -0.13),  # below the axis label, clear of any title
-                ncols=2,
-                fontsize="small",
-                borderaxespad=0.0,
-            )
+            _patch_legend(ax, colours, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncols=2)
         )
     return drawn
 
