@@ -21,24 +21,30 @@ from course_lib.wavefront import check_path, wavefront, wavefront_path
 MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
 
 
+def moves(occ, i, j, wrap, corner_cutting):
+    """The cells one Moore step from (i, j), one at a time, by the planner's rules."""
+    n = occ.shape[0]
+    for di, dj in MOORE:
+        a, b = i + di, j + dj
+        if wrap:
+            a, b = a % n, b % n
+        elif not (0 <= a < n and 0 <= b < n):
+            continue
+        if not corner_cutting and di and dj and occ[a, j] and occ[i, b]:
+            continue  # the two orthogonal cells are (i + di, j) and (i, j + dj)
+        yield a, b
+
+
 def reference_labels(
     occ: np.ndarray, goal: tuple[int, int], wrap: bool, corner_cutting: bool
 ) -> np.ndarray:
     """Plain breadth-first search from the goal, one cell at a time."""
-    n = occ.shape[0]
     lab = np.where(occ, 1, 0)
     lab[goal] = 2
     queue = deque([goal])
     while queue:
         i, j = queue.popleft()
-        for di, dj in MOORE:
-            a, b = i + di, j + dj
-            if wrap:
-                a, b = a % n, b % n
-            elif not (0 <= a < n and 0 <= b < n):
-                continue
-            if not corner_cutting and di and dj and occ[a, j] and occ[i, b]:
-                continue  # the two orthogonal cells are (i + di, j) and (i, j + dj)
+        for a, b in moves(occ, i, j, wrap, corner_cutting):
             if lab[a, b] == 0:
                 lab[a, b] = lab[i, j] + 1
                 queue.append((a, b))
@@ -100,14 +106,7 @@ def test_every_reached_cell_has_a_neighbour_one_lower(grid):
     lab = wavefront(cs, cs.q_of(*goal), wrap=wrap, corner_cutting=corner_cutting)
     for i, j in zip(*np.nonzero(lab > 2)):
         lower = []
-        for di, dj in MOORE:
-            a, b = i + di, j + dj
-            if wrap:
-                a, b = a % n, b % n
-            elif not (0 <= a < n and 0 <= b < n):
-                continue
-            if not corner_cutting and di and dj and occ[a, j] and occ[i, b]:
-                continue
+        for a, b in moves(occ, i, j, wrap, corner_cutting):
             lower.append(lab[a, b] == lab[i, j] - 1)
             if not occ[a, b]:  # a free neighbour is reached too, at most one value away
                 assert lab[a, b] >= 2 and abs(lab[a, b] - lab[i, j]) <= 1
