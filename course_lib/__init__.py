@@ -5,7 +5,7 @@ turned clockwise from link 1 (see ``shared/design/api.md`` and the README).
 """
 
 from .cspace import CSpace, build_cspace
-from .descent import descent_outcomes, gradient_descent
+from .descent import basin_map, descent_outcomes, gradient_descent
 from .geometry import Circle, Rectangle, Workspace
 from .kinematics import Arm, UnreachableError
 from .potential import PotentialField
@@ -25,6 +25,7 @@ __all__ = [
     "PotentialField",
     "gradient_descent",
     "descent_outcomes",
+    "basin_map",
     "wavefront",
     "wavefront_path",
     "check_path",

@@ -45,7 +45,7 @@ from ._validate import number
 from .potential import PotentialField
 from .result import PlanResult
 
-__all__ = ["gradient_descent", "descent_outcomes", "STATUSES"]
+__all__ = ["gradient_descent", "descent_outcomes", "basin_map", "STATUSES"]
 
 #: The stop reasons, as in :class:`PlanResult`.
 STATUSES = ("reached", "local_minimum", "collision", "max_iterations")
@@ -275,3 +275,49 @@ def descent_outcomes(
         field, q0, step, max_iters, tol, window, min_progress, record=False
     )
     return status, final
+
+
+def basin_map(
+    field: PotentialField,
+    step: float,
+    max_iters: int = DEFAULT_MAX_ITERS,
+    tol: float | None = None,
+    *,
+    window: int = DEFAULT_WINDOW,
+    min_progress: float = DEFAULT_MIN_PROGRESS,
+) -> NDArray[np.str_]:
+    """How descent to ``field``'s goal ends from every free sample: a basin-of-success map.
+
+    :func:`descent_outcomes` from each free cell's sample ``(alphas[i], betas[j])`` at once,
+    laid out on the C-space grid. One picture of the local-minimum problem: the cells
+    marked ``"reached"`` are the goal's basin of success.
+
+    Parameters
+    ----------
+    field : PotentialField
+        The field, its C-space and its goal.
+    step, max_iters, tol, window, min_progress
+        As for :func:`gradient_descent` (``step`` and ``tol`` in radians).
+
+    Returns
+    -------
+    ndarray of str, shape (N, N)
+        ``outcomes[i, j]`` is one of :data:`STATUSES` for a free cell, ``"occupied"`` for
+        an occupied one.
+
+    Examples
+    --------
+    >>> from course_lib import scenarios
+    >>> s = scenarios.PATH_1.with_(resolution_deg=12)
+    >>> outcomes = basin_map(s.field(), s.step)
+    >>> outcomes.shape, str(outcomes[s.cspace().cell_of(s.goal_q())])
+    ((30, 30), 'reached')
+    """
+    cspace = field.cspace
+    i, j = np.nonzero(~cspace.occupied)
+    status, _ = descent_outcomes(
+        field, cspace.q_of(i, j), step, max_iters, tol, window=window, min_progress=min_progress
+    )
+    outcomes = np.full(cspace.occupied.shape, "occupied", dtype=f"<U{len('max_iterations')}")
+    outcomes[i, j] = status
+    return outcomes

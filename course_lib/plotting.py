@@ -36,6 +36,8 @@ __all__ = [
     "draw_cspace",
     "draw_field",
     "clip_potential",
+    "draw_basin_map",
+    "BASIN_COLORS",
     "draw_wavefront",
     "wavefront_layers",
     "draw_path",
@@ -53,6 +55,14 @@ CSPACE_CMAP = colors.ListedColormap([FREE_COLOR, OCCUPIED_COLOR], name="cspace")
 WAVE_OBSTACLE_COLOR = "#2b2b2b"
 WAVE_UNREACHED_COLOR = "#d9d9d9"
 
+#: Colours of a basin-of-success map, by outcome.
+BASIN_COLORS = {
+    "occupied": "0.25",
+    "reached": "#4daf4a",
+    "local_minimum": "#e41a1c",
+    "collision": "#ff7f00",
+    "max_iterations": "#984ea3",
+}
 START_COLOR = "tab:green"
 GOAL_COLOR = "tab:red"
 ARM_COLOR = "C0"
@@ -564,6 +574,63 @@ def draw_field(
 
 
 # --------------------------------------------------------------------------- wave-front
+
+
+def draw_basin_map(
+    outcomes: ArrayLike, cspace: CSpace, *, ax: Axes | None = None, legend: bool = True
+) -> list[Artist]:
+    """Colour every C-space cell by how descent from it ended (``descent.basin_map``).
+
+    Parameters
+    ----------
+    outcomes : array_like of str, shape (N, N)
+        ``"occupied"`` or a descent status per cell, ``outcomes[i, j]`` for
+        ``(alphas[i], betas[j])``.
+    cspace : CSpace
+        The grid the outcomes belong to (for the extent, in degrees).
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure is made when omitted.
+    legend : bool
+        Add a legend of the outcomes, outside the axes on the right.
+
+    Returns
+    -------
+    list of Artist
+        The image (its data are indices into :data:`BASIN_COLORS`) and the legend.
+
+    Examples
+    --------
+    >>> from course_lib import CSpace
+    >>> cs = CSpace.from_occupancy(np.eye(3, dtype=bool))
+    >>> out = np.where(cs.occupied, "occupied", "reached")
+    >>> draw_basin_map(out, cs)[0].get_array().tolist()
+    [[0, 1, 1], [1, 0, 1], [1, 1, 0]]
+    """
+    names = list(BASIN_COLORS)
+    out = np.asarray(outcomes)
+    if out.shape != cspace.occupied.shape:
+        raise ValueError(f"outcomes must have shape {cspace.occupied.shape}, got {out.shape}")
+    unknown = set(np.unique(out)) - set(names)
+    if unknown:
+        raise ValueError(f"unknown outcomes {sorted(unknown)}; expected some of {names}")
+    codes = np.zeros(out.shape, dtype=int)
+    for k, name in enumerate(names):
+        codes[out == name] = k
+    ax = _new_axes(ax)
+    im = ax.imshow(
+        codes.T,
+        origin="lower",
+        extent=cspace.extent_deg,
+        interpolation="nearest",
+        cmap=colors.ListedColormap(list(BASIN_COLORS.values())),
+        vmin=-0.5,
+        vmax=len(names) - 0.5,
+    )
+    _style_cspace_axes(ax, cspace)
+    drawn: list[Artist] = [im]
+    if legend:
+        drawn.append(_patch_legend(ax, BASIN_COLORS, loc="upper left", bbox_to_anchor=(1.02, 1.0)))
+    return drawn
 
 
 def wavefront_layers(grid: ArrayLike) -> tuple[NDArray, np.ma.MaskedArray]:

@@ -251,3 +251,19 @@ def test_descent_outcomes_covers_every_status() -> None:
 def test_descent_outcomes_on_no_starts() -> None:
     status, final = descent_outcomes(open_field(), np.empty((0, 2)), step=0.1)
     assert status.shape == (0,) and final.shape == (0, 2)
+
+
+def test_basin_map_agrees_with_single_descents():
+    from course_lib import basin_map, scenarios
+
+    s = scenarios.LOCAL_MINIMUM.with_(resolution_deg=6)
+    cs = s.cspace()
+    field = s.field(cs)
+    outcomes = basin_map(field, s.step)
+    assert outcomes.shape == cs.occupied.shape
+    assert np.all((outcomes == "occupied") == cs.occupied)
+    rng = np.random.default_rng(3)
+    free = np.argwhere(~cs.occupied)
+    for i, j in free[rng.choice(len(free), 15, replace=False)]:
+        assert outcomes[i, j] == gradient_descent(field, cs.q_of(i, j), s.step).status
+    assert {"reached", "local_minimum"} <= set(np.unique(outcomes))  # the trap shows

@@ -287,3 +287,21 @@ def test_new_figure_only_without_ax(cspace):
     before = len(plt.get_fignums())
     P.draw_cspace(cspace)
     assert len(plt.get_fignums()) == before + 1
+
+
+def test_draw_basin_map_colours_each_outcome():
+    from course_lib import CSpace
+    from course_lib.plotting import BASIN_COLORS, draw_basin_map
+
+    cs = CSpace.from_occupancy(np.eye(4, dtype=bool))
+    out = np.where(cs.occupied, "occupied", "reached").astype("<U14")
+    out[0, 3], out[3, 0], out[1, 2] = "local_minimum", "collision", "max_iterations"
+    fig, ax = plt.subplots()
+    im = draw_basin_map(out, cs, ax=ax)[0]
+    names = list(BASIN_COLORS)
+    expected = np.vectorize(names.index)(out).T
+    np.testing.assert_array_equal(im.get_array(), expected)
+    assert "deg" in ax.get_xlabel() and "deg" in ax.get_ylabel()
+    with pytest.raises(ValueError, match="unknown outcomes"):
+        draw_basin_map(np.full((4, 4), "lost"), cs, ax=ax)
+    plt.close(fig)
