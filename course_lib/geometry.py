@@ -171,8 +171,10 @@ class Rectangle:
             v = d[..., axis]
             moving = v != 0
             safe_v = np.where(moving, v, 1.0)
-            t1 = (a - s) / safe_v
-            t2 = (b - s) / safe_v
+            # a nearly parallel segment sends t to +-inf, which is the right limit here
+            with np.errstate(over="ignore"):
+                t1 = (a - s) / safe_v
+                t2 = (b - s) / safe_v
             tmin = np.minimum(t1, t2)
             tmax = np.maximum(t1, t2)
             lo = np.where(moving, np.maximum(lo, tmin), lo)

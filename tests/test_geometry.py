@@ -98,3 +98,13 @@ def test_broadcasting_shapes():
 def test_invalid_shapes_name_the_value(make, match):
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def test_nearly_parallel_segments_give_no_warning():
+    import warnings
+
+    rect = Rectangle(10, 20, 10, 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert not rect.segment_hits([0, 1e300], [30, 1e300 + 1e-300])
+        assert rect.segment_hits([0, 15], [30, 15 + 1e-310])
