@@ -106,5 +106,6 @@ def test_nearly_parallel_segments_give_no_warning():
     rect = Rectangle(10, 20, 10, 20)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert not rect.segment_hits([0, 1e300], [30, 1e300 + 1e-300])
-        assert rect.segment_hits([0, 15], [30, 15 + 1e-310])
+        # dy = 1e-310 is not zero, and (ymin - 0) / dy overflows to inf
+        assert not rect.segment_hits([0, 0], [30, 1e-310])
+        assert Rectangle(10, 20, -5, 5).segment_hits([0, 0], [30, 1e-310])
