@@ -13,6 +13,10 @@ from scipy import ndimage
 
 from course_lib import checks
 from course_lib.checks import EXERCISES, CheckFailed, CheckResult
+from course_lib.checks import nb02_configuration_space as nb02
+from course_lib.checks import nb03_potential_fields as nb03
+from course_lib.checks import nb04_gradient_descent as nb04
+from course_lib.checks import nb06_wavefront as nb06
 from course_lib.cspace import CSpace, build_cspace, collides
 from course_lib.descent import gradient_descent
 from course_lib.geometry import Circle, Rectangle, Workspace
@@ -754,7 +758,7 @@ def test_failure_names_the_input_and_the_expected_value():
 
 
 def test_a_loop_that_never_ends_is_stopped_and_reported(monkeypatch):
-    monkeypatch.setattr(checks, "TIME_LIMIT", 0.3)
+    monkeypatch.setattr(checks.harness, "TIME_LIMIT", 0.3)
     r = checks.check_descend_wave(descend_wave_four_loops)
     assert r.state == "failed"
     assert "did not finish within 0.3 s" in r.message
@@ -813,16 +817,16 @@ def test_assert_passed():
 
 
 def test_wave_reference_is_the_library_wavefront_on_square_grids():
-    for _, occ, goal in checks._wave_grids():
-        mine = checks._wave_labels(occ, goal)
+    for _, occ, goal in nb06._wave_grids():
+        mine = nb06._wave_labels(occ, goal)
         assert np.array_equal(mine, label_wavefront(occ, goal))
         if occ.shape[0] == occ.shape[1]:
             cs = CSpace.from_occupancy(occ)
             assert np.array_equal(mine, wavefront(cs, cs.q_of(*goal)))
     # the test grids exercise what they are meant to: a sealed pocket, a diagonal-only gap
-    labels = [checks._wave_labels(occ, goal) for _, occ, goal in checks._wave_grids()]
+    labels = [nb06._wave_labels(occ, goal) for _, occ, goal in nb06._wave_grids()]
     assert (labels[0] == 0).any() and (labels[2] == 0).any()
-    four = bfs_labels(checks._wave_grids()[1][1], (0, 0), FOUR)
+    four = bfs_labels(nb06._wave_grids()[1][1], (0, 0), FOUR)
     assert four[6, 0] == 0 and labels[1][6, 0] > 2
 
 
@@ -835,16 +839,16 @@ def test_repulsive_reference_is_the_library_force_and_minus_the_gradient():
     rng = np.random.default_rng(0)
     for _ in range(20):
         q = qk + rng.uniform(-0.5, 0.5, size=2)
-        assert np.allclose(checks._f_rep(q, qk, 0.7, 0.6), field.force(q), rtol=1e-9, atol=1e-12)
-        assert math.isclose(checks._u_rep(q, qk, 0.7, 0.6), float(field.potential(q)), rel_tol=1e-9)
-        numeric = checks._minus_numeric_gradient(lambda x: checks._u_rep(x, qk, 0.7, 0.6), q, 1e-6)
-        assert np.allclose(checks._f_rep(q, qk, 0.7, 0.6), numeric, rtol=1e-5, atol=1e-8)
+        assert np.allclose(nb03._f_rep(q, qk, 0.7, 0.6), field.force(q), rtol=1e-9, atol=1e-12)
+        assert math.isclose(nb03._u_rep(q, qk, 0.7, 0.6), float(field.potential(q)), rel_tol=1e-9)
+        numeric = nb03._minus_numeric_gradient(lambda x: nb03._u_rep(x, qk, 0.7, 0.6), q, 1e-6)
+        assert np.allclose(nb03._f_rep(q, qk, 0.7, 0.6), numeric, rtol=1e-5, atol=1e-8)
 
 
 def test_cspace_check_has_no_near_ties():
     """No configuration of the 30/15 deg grids is within 1e-6 of touching anything, so any
     correct implementation (own geometry, other float order) agrees cell for cell."""
-    arm, ws = checks._CS_ARM, checks._CS_WORKSPACE
+    arm, ws = nb02._CS_ARM, nb02._CS_WORKSPACE
     eps = 1e-6
 
     def grown(e):
@@ -864,28 +868,28 @@ def test_cspace_check_has_no_near_ties():
 
 
 def test_collision_configs_cover_every_kind_of_collision():
-    arm, ws = checks._CS_ARM, checks._CS_WORKSPACE
-    reasons = {checks._collision_reason(arm, ws, a, b) for a, b in checks._collide_configs()}
+    arm, ws = nb02._CS_ARM, nb02._CS_WORKSPACE
+    reasons = {nb02._collision_reason(arm, ws, a, b) for a, b in nb02._collide_configs()}
     for words in ("link 1 (base to elbow) touches the circle", "link 2 touches", "link 2 leaves"):
         assert any(words in r for r in reasons), reasons
     assert "both links stay inside the box and clear of the obstacles" in reasons
-    for a, b in checks._collide_configs()[:20]:
+    for a, b in nb02._collide_configs()[:20]:
         expected = bool(collides(arm, ws, a, b))
-        assert (checks._collision_reason(arm, ws, a, b).startswith("both")) == (not expected)
+        assert (nb02._collision_reason(arm, ws, a, b).startswith("both")) == (not expected)
 
 
 def test_descend_cases_cover_every_status():
     statuses = {
         gradient_descent(field, start, step, n, window=10, min_progress=0.3).status
-        for _, field, start, step, n in checks._descend_fields()
+        for _, field, start, step, n in nb04._descend_fields()
     }
     assert statuses == {"reached", "local_minimum", "collision", "max_iterations"}
 
 
 def test_local_minimum_cases_have_both_verdicts_and_no_threshold_ties():
     verdicts = set()
-    for _, path, step, window, progress in checks._local_minimum_cases():
-        verdict, net = checks._is_local_minimum(path, step, window, progress)
+    for _, path, step, window, progress in nb04._local_minimum_cases():
+        verdict, net = nb04._is_local_minimum(path, step, window, progress)
         verdicts.add(verdict)
         if net is not None:
             assert abs(net - progress * window * step) > 1e-6

@@ -1,0 +1,342 @@
+"""Checks of notebook 04, gradient descent: descent_step, is_local_minimum, descend."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..cspace import CSpace
+from ..descent import gradient_descent
+from ..potential import PotentialField
+from .harness import (
+    TWO_PI,
+    Fail,
+    as_bool,
+    as_point,
+    call,
+    check,
+    close,
+    need_function,
+    num,
+    returned_none,
+    show,
+    vec,
+)
+
+
+def _step_cases() -> list[tuple[NDArray, NDArray, float]]:
+    cases = [(np.array([1.0, 1.0]), np.array([3.0, 4.0]), 0.1)]
+    rng = np.random.default_rng(401)
+    for _ in range(20):
+        q = rng.uniform(0, TWO_PI, size=2).round(4)
+        force = rng.normal(size=2) * 10 ** rng.uniform(-3, 3)
+        cases.append((q, force, round(float(rng.uniform(0.005, 0.2)), 4)))
+    return cases
+
+
+@check("descent_step")
+def check_descent_step(descent_step: Callable[..., Any]) -> str:
+    """Check ``descent_step(q, force, step) -> new q``: ``q + step * F / |F|``.
+
+    A step of length exactly ``step`` along the force, whatever its size (``F != 0``).
+
+    Parameters
+    ----------
+    descent_step : callable
+        The student's function; ``q``, ``force`` are arrays of shape (2,).
+
+    Returns
+    -------
+    CheckResult
+
+    Examples
+    --------
+    >>> def descent_step(q, force, step):
+    ...     return q + step * force  # not normalised
+    >>> r = check_descent_step(descent_step)
+    >>> r.state, "length" in r.message
+    ('failed', True)
+    """
+    need_function(descent_step, "descent_step")
+    cases = _step_cases()
+    for q, force, step in cases:
+        where = f"for q = {vec(q)}, force = {vec(force)}, step = {step:g}"
+        value = call(descent_step, "descent_step", where, q.copy(), force.copy(), step)
+        got = as_point(value, "descent_step", where, "the new configuration, shape (2,)")
+        norm = float(np.hypot(*force))
+        expected = q + step * force / norm
+        if close(got, expected):
+            continue
+        moved = float(np.hypot(*(got - q)))
+        hint = ""
+        if close(got, q + step * force):
+            hint = (
+                f" Divide the force by its length |F| = {num(norm)} first: only its "
+                "direction counts."
+            )
+        elif close(got, q - step * force / norm):
+            hint = " You stepped against the force; go along it."
+        elif close(got, step * force / norm):
+            hint = " You returned the step itself; return q plus the step."
+        raise Fail(
+            f"{where} your descent_step moved by {vec(got - q)} (length {num(moved)}); "
+            f"expected a step of length {step:g} along the force, to {vec(expected)}." + hint
+        )
+    return f"your descent_step is a unit step along the force times step in all {len(cases)} cases."
+
+
+#: The stop rule of the descent exercises (notebook 04): "local_minimum" when the net
+#: displacement over the last WINDOW steps is below MIN_PROGRESS * WINDOW * step. The
+#: checks compare with ``gradient_descent(..., window=WINDOW, min_progress=MIN_PROGRESS)``,
+#: whatever the library's defaults.
+WINDOW = 10
+MIN_PROGRESS = 0.3
+
+
+def _line(
+    start: tuple[float, float], direction: tuple[float, float], steps: int, step: float
+) -> NDArray:
+    d = np.asarray(direction, dtype=float)
+    d = d / np.hypot(*d)
+    return np.asarray(start, dtype=float) + step * np.arange(steps + 1)[:, None] * d
+
+
+def _zigzag(start: NDArray, steps: int, step: float) -> NDArray:
+    k = np.arange(1, steps + 1) % 2
+    return np.asarray(start, dtype=float) + step * np.stack([k, np.zeros(steps)], axis=-1)
+
+
+def _local_minimum_cases() -> list[tuple[str, NDArray, float, int, float]]:
+    s, w, m = 0.1, WINDOW, MIN_PROGRESS
+    straight = _line((1.0, 1.0), (3, 4), 15, s)
+    jiggle = np.concatenate([[[2.0, 2.0]], _zigzag(np.array([2.0, 2.0]), 15, s)])
+    short = np.concatenate([[[2.0, 2.0]], _zigzag(np.array([2.0, 2.0]), 5, s)])
+    run = _line((1.0, 1.0), (1, 0), 20, s)
+    run_then_stuck = np.concatenate([run, _zigzag(run[-1], 12, s)])
+    stuck = np.concatenate([[[2.0, 2.0]], _zigzag(np.array([2.0, 2.0]), 20, s)])
+    stuck_then_run = np.concatenate([stuck, _line(stuck[-1], (0, 1), 12, s)[1:]])
+    # net displacement 0.35 over the last 10 steps (moving) but 0.25 over the last 9
+    slow = np.linspace([0.1, 0.0], [0.35, 0.0], 10)
+    edge_moving = np.concatenate([_line((-1.0, 0.0), (1, 0), 10, s), slow])
+    # net 0.25 over the last 10 steps (stuck) but 0.65 over the last 11
+    edge_stuck = np.concatenate(
+        [_line((-1.3, 0.0), (1, 0), 10, s)[:-1], [[-0.3, 0.0], [0.1, 0.0]]]
+        + [np.linspace([0.12, 0.0], [0.35, 0.0], 10)]
+    )
+    tiny = 0.02
+    jiggle5 = np.concatenate(
+        [_line((1.0, 1.0), (0, 1), 20, tiny), _zigzag(np.array([1.0, 1.4]), 6, tiny)]
+    )
+    creep = np.concatenate([_line((0.0, 0.0), (1, 0), 10, s), np.linspace([1.0, 0], [1.4, 0], 11)])
+    return [
+        ("that goes straight for 15 steps", straight, s, w, m),
+        ("that steps back and forth for 15 steps", jiggle, s, w, m),
+        ("of only 5 steps, back and forth", short, s, w, m),
+        ("that goes straight for 20 steps, then back and forth for 12", run_then_stuck, s, w, m),
+        ("that steps back and forth for 20 steps, then straight for 12", stuck_then_run, s, w, m),
+        ("whose last 10 steps move 0.35 net (the last 9 only 0.25)", edge_moving, s, w, m),
+        ("whose last 10 steps move 0.25 net (the last 11 move 0.65)", edge_stuck, s, w, m),
+        ("that goes straight for 20 steps, then back and forth for 6", jiggle5, tiny, 5, m),
+        ("whose last 10 steps move 0.4 net", creep, s, w, m),
+        ("whose last 10 steps move 0.4 net", creep, s, w, 0.5),
+    ]
+
+
+def _is_local_minimum(
+    path: NDArray, step: float, window: int, min_progress: float
+) -> tuple[bool, float | None]:
+    if len(path) - 1 < window:
+        return False, None
+    net = float(np.hypot(*(path[-1] - path[-1 - window])))
+    return net < min_progress * window * step, net
+
+
+@check("is_local_minimum")
+def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
+    """Check ``is_local_minimum(path, step, window, min_progress) -> bool``, a stop rule.
+
+    True when the path has at least ``window`` steps and its net displacement over the last
+    ``window`` steps, ``|path[-1] - path[-1 - window]|``, is less than
+    ``min_progress * window * step`` (the rule of :func:`gradient_descent`). Judged on
+    synthetic paths (arrays of shape (M, 2)); the check passes all four arguments.
+
+    Parameters
+    ----------
+    is_local_minimum : callable
+        The student's function.
+
+    Returns
+    -------
+    CheckResult
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> def is_local_minimum(path, step, window=10, min_progress=0.3):
+    ...     if len(path) - 1 < window:
+    ...         return False
+    ...     net = np.linalg.norm(path[-1] - path[-1 - window])
+    ...     return bool(net < min_progress * window * step)
+    >>> check_is_local_minimum(is_local_minimum).passed
+    True
+    """
+    need_function(is_local_minimum, "is_local_minimum")
+    cases = _local_minimum_cases()
+    for text, path, step, window, progress in cases:
+        where = (
+            f"for a path {text} ({len(path)} points) with step = {step:g}, window = {window}, "
+            f"min_progress = {progress:g}"
+        )
+        value = call(
+            is_local_minimum, "is_local_minimum", where, path.copy(), step, window, progress
+        )
+        got = as_bool(value, "is_local_minimum", where)
+        expected, net = _is_local_minimum(path, step, window, progress)
+        if got == expected:
+            continue
+        threshold = progress * window * step
+        if net is None:
+            why = f"it has fewer than window = {window} steps, too few to judge."
+        else:
+            why = (
+                f"its net displacement over the last {window} steps, |path[-1] - "
+                f"path[-1 - window]|, is {num(net)}, {'below' if expected else 'not below'} "
+                f"min_progress * window * step = {num(threshold)}."
+            )
+        hint = ""
+        if net is not None:
+            from_start = float(np.hypot(*(path[-1] - path[0]))) < threshold
+            tail = np.diff(path[-1 - window :], axis=0)
+            travelled = float(np.hypot(tail[:, 0], tail[:, 1]).sum()) < threshold
+            if got == from_start != expected and len(path) - 1 > window:
+                hint = (
+                    " Compare with the point window steps back, path[-1 - window], not with "
+                    "the start."
+                )
+            elif got == travelled:
+                hint = " Measure the net displacement, not the distance travelled along the path."
+        raise Fail(
+            f"{where} your is_local_minimum returned {got}; expected {expected}: {why}" + hint
+        )
+    return f"your is_local_minimum gives the right verdict on all {len(cases)} test paths."
+
+
+def _descend_fields() -> list[tuple[str, PotentialField, tuple[float, float], float, int]]:
+    occ = np.zeros((36, 36), dtype=bool)
+    occ[20, 5:31] = True  # a wall at alpha = 200 deg, beta 50..300 deg
+    cs = CSpace.from_occupancy(occ)
+    field = PotentialField(cs, goal=(4.0, 3.0), zeta=1.0, eta=0.05, rho0=0.5)
+    weak = PotentialField(cs, goal=(4.0, 3.0), zeta=1.0, eta=0.0, rho0=0.5)
+    return [
+        ("a field with a wall at alpha = 200° and goal (4, 3)", field, (4.0, 1.0), 0.05, 2000),
+        ("a field with a wall at alpha = 200° and goal (4, 3)", field, (1.0, 3.0), 0.05, 2000),
+        ("the same wall with no repulsion (eta = 0)", weak, (1.0, 3.0), 0.05, 2000),
+        ("a field with a wall at alpha = 200° and goal (4, 3)", field, (4.0, 1.0), 0.05, 5),
+        ("a field with a wall at alpha = 200° and goal (4, 3)", field, (4.0, 3.03), 0.05, 2000),
+    ]
+
+
+_DESCEND_HINTS = {
+    "collision": ' After every step, stop with "collision" when not field.cspace.is_free(q).',
+    "reached": ' After every step, stop with "reached" when |q - goal| <= step.',
+    "local_minimum": (
+        ' After every step, stop with "local_minimum" when is_local_minimum(path, step, '
+        f"{WINDOW}, {MIN_PROGRESS})."
+    ),
+    "max_iterations": (
+        ' After max_iters steps without any other stop, the status is "max_iterations".'
+    ),
+}
+
+
+@check("descend")
+def check_descend(descend: Callable[..., Any]) -> str:
+    """Check ``descend(field, start, step, max_iters) -> (status, path)``.
+
+    The whole descent loop with the stop rules of :func:`gradient_descent` (checked before
+    the first step: ``"reached"`` within ``step`` of the goal; after every step, in order:
+    ``"collision"`` (``not field.cspace.is_free(q)``), ``"reached"``, ``"local_minimum"``
+    (``is_local_minimum(path, step, WINDOW, MIN_PROGRESS)``, i.e. 10 steps and 0.3); after
+    ``max_iters`` steps ``"max_iterations"``; also ``"local_minimum"``, without stepping,
+    where the force is exactly zero). Compared with
+    ``gradient_descent(..., window=WINDOW, min_progress=MIN_PROGRESS)`` on small synthetic
+    fields: the status must match and the path (start first, one point per step) agree
+    within 1e-6.
+
+    Parameters
+    ----------
+    descend : callable
+        The student's function.
+
+    Returns
+    -------
+    CheckResult
+
+    Examples
+    --------
+    >>> def descend(field, start, step, max_iters):
+    ...     r = gradient_descent(field, start, step, max_iters, window=10, min_progress=0.3)
+    ...     return r.status, r.path
+    >>> check_descend(descend).passed
+    True
+    """
+    need_function(descend, "descend")
+    cases = _descend_fields()
+    for text, field, start, step, max_iters in cases:
+        where = f"on {text} from start {vec(start)} with step = {step:g}, max_iters = {max_iters}"
+        value = call(descend, "descend", where, field, np.array(start), step, max_iters)
+        if not (isinstance(value, (tuple, list)) and len(value) == 2):
+            raise Fail(
+                f"your descend returned {show(value)} {where}; expected a pair (status, path)."
+                + returned_none(value)
+            )
+        status, path = value
+        ref = gradient_descent(
+            field, start, step, max_iters, window=WINDOW, min_progress=MIN_PROGRESS
+        )
+        if not isinstance(status, str):
+            raise Fail(
+                f"the status your descend returned {where} is {show(status)}; expected a "
+                f"string such as {ref.status!r}."
+            )
+        try:
+            path_arr = np.asarray(path, dtype=float)
+        except (TypeError, ValueError):
+            path_arr = np.zeros((0,))
+        if path_arr.ndim != 2 or path_arr.shape[1:] != (2,) or len(path_arr) == 0:
+            raise Fail(
+                f"the path your descend returned {where} is {show(path)}; expected an "
+                "array of shape (M, 2), start first."
+            )
+        lengths = np.hypot(*np.diff(path_arr, axis=0).T)
+        off = np.flatnonzero(np.abs(lengths - step) > 1e-9 * max(step, 1.0))
+        if off.size:
+            k = int(off[0]) + 1
+            raise Fail(
+                f"{where} step {k} of your path has length {num(float(lengths[k - 1]))}; "
+                f"every step must have length step = {step:g} (a unit step along the force, "
+                "times step)."
+            )
+        if status != ref.status:
+            raise Fail(
+                f"{where} your descend stopped with {status!r} after {len(path_arr) - 1} "
+                f"steps; expected {ref.status!r} after {ref.iterations} steps."
+                + _DESCEND_HINTS.get(ref.status, "")
+            )
+        if path_arr.shape != ref.path.shape:
+            raise Fail(
+                f"{where} your path has {len(path_arr)} points; expected {len(ref.path)}: the "
+                f"start and one point per step ({ref.iterations} steps, ending {ref.status!r})."
+            )
+        bad = np.flatnonzero(np.hypot(*(path_arr - ref.path).T) > 1e-6)
+        if bad.size:
+            k = int(bad[0])
+            raise Fail(
+                f"{where} point {k} of your path is {vec(path_arr[k])}; expected "
+                f"{vec(ref.path[k])}"
+                + (" (the start)." if k == 0 else ", one step of length step along the force.")
+            )
+    return f"your descend matches gradient_descent (status and path) in all {len(cases)} runs."

@@ -1,0 +1,220 @@
+"""Checks of notebook 05, local minima: grid_local_minima, find_trap."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..wavefront import wavefront_path
+from .harness import (
+    Fail,
+    call,
+    check,
+    clean,
+    config,
+    need_function,
+    num,
+    returned_none,
+    show,
+    vec,
+)
+from .nb04_gradient_descent import _descend_fields
+
+_MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
+
+
+def _grid_minima(pot: NDArray) -> list[tuple[int, int]]:
+    from scipy import ndimage
+
+    low = ndimage.minimum_filter(pot, size=3, mode="constant", cval=np.inf)
+    return [(int(i), int(j)) for i, j in np.argwhere(np.isfinite(pot) & (pot <= low))]
+
+
+def _minima_grids() -> list[tuple[str, NDArray]]:
+    n = 24
+    x, y = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    rng = np.random.default_rng(501)
+    bumps = np.zeros((n, n))
+    for cx, cy, w, h in zip(
+        *rng.uniform(0, n, size=(2, 7)), rng.uniform(2, 5, 7), rng.uniform(-1, 1, 7)
+    ):
+        bumps += h * np.exp(-((x - cx) ** 2 + (y - cy) ** 2) / (2 * w * w))
+    bumps += 0.002 * ((x - 3.3) ** 2 + (y - 17.1) ** 2)
+    field = _descend_fields()[0][1]
+    pot = field.grid()[0]
+    i, j = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
+    crafted = 9.0 + 0.01 * (i + j)
+    crafted[1, 1], crafted[2, 2] = 2.0, 3.0  # [2, 2] is lower than its 4 neighbours only
+    crafted[1, 2] = crafted[2, 1] = 5.0
+    crafted[3:, 3:] = np.inf  # an occupied block
+    return [
+        ("a 6 x 6 test potential with a block of occupied (inf) cells", crafted),
+        ("a smooth 24 x 24 test potential", bumps),
+        ("the 36 x 36 field of a wall at alpha = 200° (occupied cells are inf)", pot),
+    ]
+
+
+def _lowest_neighbour(pot: NDArray, i: int, j: int) -> tuple[tuple[int, int], float]:
+    best, where = np.inf, (i, j)
+    for di, dj in _MOORE:
+        a, b = i + di, j + dj
+        if 0 <= a < pot.shape[0] and 0 <= b < pot.shape[1] and pot[a, b] < best:
+            best, where = float(pot[a, b]), (a, b)
+    return where, best
+
+
+@check("grid_local_minima")
+def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
+    """Check ``grid_local_minima(potential) -> list of (i, j)``.
+
+    The cells of a sampled potential (shape ``(N, M)``, ``inf`` in occupied cells) whose value
+    is finite and no lower than any of their Moore neighbours inside the grid (the grid does
+    not wrap). Any order; compared as a set.
+
+    Parameters
+    ----------
+    grid_local_minima : callable
+        The student's function.
+
+    Returns
+    -------
+    CheckResult
+
+    Examples
+    --------
+    >>> from scipy import ndimage
+    >>> def grid_local_minima(potential):
+    ...     low = ndimage.minimum_filter(potential, size=3, mode="constant", cval=np.inf)
+    ...     return [tuple(c) for c in np.argwhere(np.isfinite(potential) & (potential <= low))]
+    >>> check_grid_local_minima(grid_local_minima).passed
+    True
+    """
+    need_function(grid_local_minima, "grid_local_minima")
+    grids = _minima_grids()
+    for text, pot in grids:
+        where = f"for {text}"
+        value = call(grid_local_minima, "grid_local_minima", where, pot.copy())
+        try:
+            got = {(int(i), int(j)) for i, j in value}
+        except Exception:
+            raise Fail(
+                f"your grid_local_minima returned {show(value)} {where}; expected a list of "
+                "cells (i, j)." + returned_none(value)
+            ) from None
+        expected = set(_grid_minima(pot))
+        extra = sorted(got - expected)
+        missing = sorted(expected - got)
+        if not extra and not missing:
+            continue
+        if extra:
+            i, j = extra[0]
+            if not (0 <= i < pot.shape[0] and 0 <= j < pot.shape[1]):
+                why = "it is not a cell of the grid"
+            elif not np.isfinite(pot[i, j]):
+                why = "it is occupied (potential inf), so it is no minimum"
+            else:
+                (a, b), low = _lowest_neighbour(pot, i, j)
+                kind = "diagonal " if a != i and b != j else ""
+                why = (
+                    f"its {kind}neighbour [{a}, {b}] is lower "
+                    f"({num(low)} < {num(float(pot[i, j]))})"
+                    + (": all 8 Moore neighbours count" if kind else "")
+                )
+            lead = f"cell [{i}, {j}] is in your list, but {why}"
+        else:
+            i, j = missing[0]
+            (a, b), low = _lowest_neighbour(pot, i, j)
+            edge = i in (0, pot.shape[0] - 1) or j in (0, pot.shape[1] - 1)
+            lead = (
+                f"cell [{i}, {j}] (value {num(float(pot[i, j]))}) is a local minimum, no "
+                f"neighbour is lower (the lowest is {num(low)}), but it is not in your list"
+                + ("; the grid does not wrap, so an edge cell has fewer neighbours" if edge else "")
+            )
+        raise Fail(f"{where}, {lead} ({len(got)} cells listed, {len(expected)} expected).")
+    return f"your grid_local_minima finds exactly the local minima of all {len(grids)} test grids."
+
+
+def _scenarios() -> Any:
+    from .. import scenarios
+
+    return scenarios
+
+
+@check("find_trap")
+def check_find_trap(find_trap: Callable[[], Any]) -> str:
+    """Check ``find_trap() -> Scenario``: a set-up in the course workspace that traps descent.
+
+    The scenario must keep the course workspace (``scenarios.DEFAULT.workspace``), differ
+    from ``scenarios.LOCAL_MINIMUM``, have a free start and goal, and gradient descent from
+    its start must end ``"local_minimum"`` while the wave-front still finds a path.
+
+    Parameters
+    ----------
+    find_trap : callable
+        The student's function, called with no arguments.
+
+    Returns
+    -------
+    CheckResult
+
+    Examples
+    --------
+    >>> def find_trap():
+    ...     raise NotImplementedError()
+    >>> check_find_trap(find_trap).state
+    'todo'
+    """
+    need_function(find_trap, "find_trap")
+    sc = call(find_trap, "find_trap", "when called")
+    sc_mod = _scenarios()
+    if not isinstance(sc, sc_mod.Scenario):
+        raise Fail(
+            f"your find_trap returned {show(sc)}; expected a Scenario, e.g. "
+            "scenarios.DEFAULT.with_(start=..., goal=...)." + returned_none(sc)
+        )
+    if sc.workspace != sc_mod.DEFAULT.workspace:
+        raise Fail(
+            "your scenario changes the workspace; keep the course's (scenarios.DEFAULT."
+            "workspace) and change the arm, the start, the goal or the gains."
+        )
+    if sc == sc_mod.LOCAL_MINIMUM:
+        raise Fail("that is scenarios.LOCAL_MINIMUM itself; find a trap of your own.")
+    if sc.resolution_deg < 0.5:
+        raise Fail(
+            f"your scenario's resolution_deg = {sc.resolution_deg:g} makes a very large grid; "
+            "use 0.5 or coarser so the check runs quickly."
+        )
+    try:
+        start, goal = sc.start_q(), sc.goal_q()
+    except ValueError as exc:
+        raise Fail(
+            f"your scenario's start or goal cannot be reached by its arm: {clean(str(exc))}."
+        ) from None
+    cs = sc.cspace()
+    for name, q, p in (("start", start, sc.start), ("goal", goal, sc.goal)):
+        if not cs.is_free(q):
+            raise Fail(
+                f"your scenario's {name} {vec(p)} puts the arm in collision at {config(q)}; "
+                "pick a free configuration."
+            )
+    result = sc.descend(cs)
+    if result.status != "local_minimum":
+        raise Fail(
+            f"gradient descent from your start {vec(sc.start)} to your goal {vec(sc.goal)} "
+            f"ends {result.status!r} after {result.iterations} steps; a trap ends "
+            "'local_minimum'."
+        )
+    wave = wavefront_path(cs, start, goal)
+    if not wave.reached:
+        raise Fail(
+            "descent gets stuck, but no path joins your start and goal at all (the wave-front "
+            "finds none); a trap is a set-up where a path exists and descent still misses it."
+        )
+    return (
+        f"gradient descent stops in a local minimum at {config(result.path[-1])} after "
+        f"{result.iterations} steps, although the wave-front finds a path of "
+        f"{wave.iterations} steps."
+    )
