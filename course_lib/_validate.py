@@ -1,9 +1,76 @@
-"""One check for the numbers every public function takes (private to course_lib)."""
+"""One vocabulary for checking the arguments of every public function (private to course_lib).
+
+The rule everywhere: a value of the wrong *type* raises ``TypeError``, a value of the right
+type but outside what is allowed raises ``ValueError``, and every message names the argument
+and says what it must be. Each helper returns the value in its canonical form (a float, an
+int, a bool, a fresh float array), so callers use what it returns.
+
+The memory guard :func:`check_memory` refuses a grid-sized computation before it allocates,
+with a :class:`MemoryBudgetError` (a ``ValueError``) that says how much it would need. The
+budget is :data:`~course_lib._constants.DEFAULT_MEMORY_BUDGET_MIB` (512 MiB, which fits a
+2 GB Binder kernel) unless changed with :func:`set_memory_budget` or passed as
+``budget_mib=`` to one call.
+"""
 
 from __future__ import annotations
 
 import math
+import numbers
+from collections.abc import Iterable
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._constants import DEFAULT_MEMORY_BUDGET_MIB, MIB
+
+__all__ = [
+    "number",
+    "integer",
+    "flag",
+    "choice",
+    "instance",
+    "pair",
+    "configuration",
+    "configurations",
+    "path",
+    "check_memory",
+    "MemoryBudgetError",
+    "set_memory_budget",
+    "memory_budget",
+]
+
+
+def _show(value: Any) -> str:
+    """A short ``repr`` for a message (arrays and long values are cut)."""
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape} and dtype {value.dtype}"
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _type_name(value: Any) -> str:
+    return type(value).__name__
+
+
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def _real(name: str, value: Any, rule: str) -> float:
+    """``value`` as a float, or ``TypeError`` when it is not a real number (bools are not)."""
+    if _is_bool(value) or isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be {rule}, got {_type_name(value)} {_show(value)}")
+    if isinstance(value, np.ndarray):
+        if value.ndim != 0 or value.dtype.kind not in "iuf":
+            raise TypeError(f"{name} must be {rule}, got {_show(value)}")
+        return float(value)
+    if not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be {rule}, got {_type_name(value)} {_show(value)}")
+    try:
+        return float(value)
+    except (OverflowError, ValueError):  # a huge int or Fraction
+        return math.inf if value > 0 else -math.inf
 
 
 def number(
@@ -15,36 +82,378 @@ def number(
     high: float | None = None,
     unit: str = "",
 ) -> float:
-    """``value`` as a finite float, or a ``ValueError`` that names it and the allowed range.
+    """``value`` as a finite float, checked against an optional range.
 
-    ``low`` is a lower bound (excluded when ``strict``), ``high`` an upper bound (included);
-    ``unit`` is said in the message ("radians", "degrees", ...).
+    Parameters
+    ----------
+    name : str
+        The argument's name, said in the message.
+    value : object
+        A real number: ``int``, ``float``, a numpy scalar or 0-d array (not a bool, not a
+        string).
+    low, high : float, optional
+        Bounds; ``low`` is excluded when ``strict``, ``high`` is included.
+    strict : bool
+        Whether ``low`` itself is refused.
+    unit : str
+        Said in the message ("radians", "degrees", ...).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    TypeError
+        For a non-number (a bool, a string, None, a list, ...).
+    ValueError
+        For NaN, an infinity, or a number outside the range.
 
     Examples
     --------
-    >>> number("step", "0.5", low=0, strict=True)
+    >>> number("step", 0.5, low=0, strict=True)
     0.5
     >>> number("step", 0, low=0, strict=True, unit="radians")
     Traceback (most recent call last):
     ...
     ValueError: step must be a finite number > 0 (radians), got 0
+    >>> number("step", "0.5")
+    Traceback (most recent call last):
+    ...
+    TypeError: step must be a finite number, got str '0.5'
     """
     rule = "a finite number"
     if low is not None and high is not None:
         rule += f" in {'(' if strict else '['}{low:g}, {high:g}]"
     elif low is not None:
         rule += f" {'>' if strict else '>='} {low:g}"
+    elif high is not None:
+        rule += f" <= {high:g}"
     if unit:
         rule += f" ({unit})"
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be {rule}, got {value!r}") from None
+    v = _real(name, value, rule)
     bad = (
         not math.isfinite(v)
         or (low is not None and (v <= low if strict else v < low))
         or (high is not None and v > high)
     )
     if bad:
-        raise ValueError(f"{name} must be {rule}, got {value!r}")
+        raise ValueError(f"{name} must be {rule}, got {_show(value)}")
     return v
+
+
+def integer(
+    name: str,
+    value: Any,
+    *,
+    low: int | None = None,
+    high: int | None = None,
+) -> int:
+    """``value`` as an ``int`` in ``[low, high]`` (either bound optional).
+
+    Python and numpy integers are accepted; floats (even ``3.0``), bools and strings are a
+    ``TypeError``; an integer out of range is a ``ValueError``.
+
+    Examples
+    --------
+    >>> integer("max_iters", np.int64(7), low=0)
+    7
+    >>> integer("window", 0, low=1)
+    Traceback (most recent call last):
+    ...
+    ValueError: window must be an integer >= 1, got 0
+    >>> integer("window", 2.0, low=1)
+    Traceback (most recent call last):
+    ...
+    TypeError: window must be an integer >= 1, got float 2.0
+    """
+    rule = "an integer"
+    if low is not None and high is not None:
+        rule += f" in [{low}, {high}]"
+    elif low is not None:
+        rule += f" >= {low}"
+    elif high is not None:
+        rule += f" <= {high}"
+    if _is_bool(value) or not isinstance(value, (numbers.Integral, np.integer)):
+        raise TypeError(f"{name} must be {rule}, got {_type_name(value)} {_show(value)}")
+    v = int(value)
+    if (low is not None and v < low) or (high is not None and v > high):
+        raise ValueError(f"{name} must be {rule}, got {_show(value)}")
+    return v
+
+
+def flag(name: str, value: Any) -> bool:
+    """``value`` as a bool; only ``True``, ``False`` and numpy bools are flags.
+
+    A string (``"no"`` is truthy) or a number is a ``TypeError``, not a silent guess.
+
+    Examples
+    --------
+    >>> flag("wrap", np.bool_(False))
+    False
+    >>> flag("wrap", "no")
+    Traceback (most recent call last):
+    ...
+    TypeError: wrap must be True or False, got str 'no'
+    """
+    if not _is_bool(value):
+        raise TypeError(f"{name} must be True or False, got {_type_name(value)} {_show(value)}")
+    return bool(value)
+
+
+def choice(name: str, value: Any, options: Iterable[Any]) -> Any:
+    """``value`` if it is one of ``options``.
+
+    A value of another type than the options (all strings, say) is a ``TypeError``; a
+    value of the right type that is not an option is a ``ValueError``.
+
+    Examples
+    --------
+    >>> choice("elbow", "up", ("up", "down"))
+    'up'
+    >>> choice("aggregate", "mean", ("max", "sum"))
+    Traceback (most recent call last):
+    ...
+    ValueError: aggregate must be one of "max", "sum", got 'mean'
+    >>> choice("elbow", 1, ("up", "down"))
+    Traceback (most recent call last):
+    ...
+    TypeError: elbow must be one of "up", "down", got int 1
+    """
+    opts = tuple(options)
+    said = ", ".join(f'"{o}"' if isinstance(o, str) else repr(o) for o in opts)
+    types = {type(o) for o in opts}
+    if not any(isinstance(value, t) for t in types) or _is_bool(value) != any(map(_is_bool, opts)):
+        raise TypeError(f"{name} must be one of {said}, got {_type_name(value)} {_show(value)}")
+    if value not in opts:
+        raise ValueError(f"{name} must be one of {said}, got {_show(value)}")
+    return value
+
+
+def instance(name: str, value: Any, types: type | tuple[type, ...], what: str = "") -> Any:
+    """``value`` if it is an instance of ``types``, else a ``TypeError`` naming ``name``.
+
+    ``what`` says the expected kind in words (default: the class names, "a CSpace").
+
+    Examples
+    --------
+    >>> instance("limit", 3, int)
+    3
+    >>> instance("arm", None, (int, float), "an Arm")
+    Traceback (most recent call last):
+    ...
+    TypeError: arm must be an Arm, got NoneType None
+    """
+    if not isinstance(value, types):
+        if not what:
+            names = [t.__name__ for t in (types if isinstance(types, tuple) else (types,))]
+            what = " or ".join(f"a{'n' if n[0] in 'AEIOU' else ''} {n}" for n in names)
+        raise TypeError(f"{name} must be {what}, got {_type_name(value)} {_show(value)}")
+    return value
+
+
+def _float_array(name: str, value: Any, rule: str) -> NDArray[np.float64]:
+    """A fresh float array from ``value``; ``TypeError`` for what is not numbers."""
+    if value is None or isinstance(value, (str, bytes, dict, set)):
+        raise TypeError(f"{name} must be {rule}, got {_type_name(value)} {_show(value)}")
+    try:
+        arr = np.array(value)
+    except (TypeError, ValueError):  # ragged nesting
+        raise TypeError(f"{name} must be {rule}, got {_show(value)}") from None
+    if arr.dtype.kind not in "iuf" and not (arr.dtype == object and arr.size == 0):
+        raise TypeError(f"{name} must be {rule}, got {_show(value)}")
+    try:
+        return arr.astype(float)
+    except (TypeError, ValueError, OverflowError):
+        raise TypeError(f"{name} must be {rule}, got {_show(value)}") from None
+
+
+def _finite(name: str, arr: NDArray, rule: str, value: Any) -> None:
+    if not np.all(np.isfinite(arr)):
+        k = int(np.flatnonzero(~np.isfinite(arr).reshape(-1))[0])
+        raise ValueError(
+            f"{name} must be {rule}; it holds {float(arr.reshape(-1)[k])} (NaN or an infinity), "
+            f"got {_show(value)}"
+        )
+
+
+def pair(
+    name: str, value: Any, what: str = "a pair of finite numbers (x, y)"
+) -> tuple[float, float]:
+    """``value`` as a tuple of two finite floats (a point, a position, a base).
+
+    Examples
+    --------
+    >>> pair("base", [50, 10])
+    (50.0, 10.0)
+    >>> pair("base", (1, float("nan")))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: base must be a pair of finite numbers (x, y); it holds nan (NaN or an inf...
+    """
+    arr = _float_array(name, value, what)
+    if arr.shape != (2,):
+        raise ValueError(f"{name} must be {what}, got shape {arr.shape} from {_show(value)}")
+    _finite(name, arr, what, value)
+    return float(arr[0]), float(arr[1])
+
+
+def configuration(name: str, value: Any) -> NDArray[np.float64]:
+    """``value`` as a fresh finite float array of shape ``(2,)``: ``(alpha, beta)`` radians.
+
+    Examples
+    --------
+    >>> configuration("start", (0, 1.5)).tolist()
+    [0.0, 1.5]
+    >>> configuration("q", [np.inf, 0])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: q must be a finite configuration (alpha, beta) in radians; it holds inf ...
+    """
+    rule = "a finite configuration (alpha, beta) in radians"
+    arr = _float_array(name, value, rule)
+    if arr.shape != (2,):
+        raise ValueError(f"{name} must be {rule}, shape (2,), got shape {arr.shape}")
+    _finite(name, arr, rule, value)
+    return arr
+
+
+def configurations(name: str, value: Any) -> NDArray[np.float64]:
+    """``value`` as a fresh finite float array of shape ``(..., 2)`` (any leading shape).
+
+    Examples
+    --------
+    >>> configurations("q", [[0, 1], [2, 3]]).shape
+    (2, 2)
+    >>> configurations("q", [1, 2, 3])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: q must be finite configurations (alpha, beta) in radians, shape (..., 2), got ...
+    """
+    rule = "finite configurations (alpha, beta) in radians"
+    arr = _float_array(name, value, rule)
+    if arr.shape[-1:] != (2,):
+        raise ValueError(f"{name} must be {rule}, shape (..., 2), got shape {arr.shape}")
+    _finite(name, arr, rule, value)
+    return arr
+
+
+def path(name: str, value: Any) -> NDArray[np.float64]:
+    """``value`` as a fresh finite float array of shape ``(M, 2)`` with ``M >= 1``.
+
+    Examples
+    --------
+    >>> path("path", [[0, 0], [0.1, 0]]).shape
+    (2, 2)
+    >>> path("path", np.zeros((0, 2)))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: path must be a path of finite configurations, shape (M, 2) with M >= 1, got ...
+    """
+    rule = "a path of finite configurations, shape (M, 2) with M >= 1"
+    arr = _float_array(name, value, rule)
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
+        raise ValueError(f"{name} must be {rule}, got shape {arr.shape}")
+    _finite(name, arr, rule, value)
+    return arr
+
+
+# -- the memory budget ------------------------------------------------------------------------
+
+
+class MemoryBudgetError(ValueError):
+    """A grid-sized computation would need more memory than the budget allows.
+
+    Raised *before* anything large is allocated, so the kernel survives. Use a coarser
+    resolution, or raise the budget with :func:`set_memory_budget` (or ``budget_mib=``).
+    """
+
+
+_budget_mib: float = DEFAULT_MEMORY_BUDGET_MIB
+
+
+def memory_budget() -> float:
+    """The current memory budget of one grid-sized computation, MiB.
+
+    Examples
+    --------
+    >>> memory_budget() > 0
+    True
+    """
+    return _budget_mib
+
+
+def set_memory_budget(mib: float | None) -> float:
+    """Set the memory budget of every grid-sized computation; return the previous one.
+
+    Parameters
+    ----------
+    mib : float or None
+        The new budget in MiB, ``> 0`` (``math.inf`` turns the guard off); ``None`` restores
+        the default, 512 MiB.
+
+    Returns
+    -------
+    float
+        The budget that was in force, so it can be restored.
+
+    Examples
+    --------
+    >>> old = set_memory_budget(1024)
+    >>> memory_budget()
+    1024.0
+    >>> set_memory_budget(old)
+    1024.0
+    """
+    global _budget_mib
+    previous = _budget_mib
+    if mib is None:
+        _budget_mib = DEFAULT_MEMORY_BUDGET_MIB
+    else:
+        v = _real("mib", mib, "a number of MiB > 0")
+        if not v > 0:
+            raise ValueError(f"mib must be a number of MiB > 0, got {_show(mib)}")
+        _budget_mib = v
+    return previous
+
+
+def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -> None:
+    """Refuse, before allocating, a computation that needs more than the memory budget.
+
+    Parameters
+    ----------
+    what : str
+        What would be allocated, with its cells or arrays, e.g. ``"the potential grid (4
+        float arrays of 1440 x 1440 cells)"``; it starts the message.
+    nbytes : float
+        The bytes it needs at its peak (an int, or a float for sizes past any int64).
+    budget_mib : float, optional
+        This call's budget in MiB; default the one :func:`set_memory_budget` set (512).
+
+    Raises
+    ------
+    MemoryBudgetError
+        When ``nbytes`` exceeds the budget; the message gives both in MiB.
+
+    Examples
+    --------
+    >>> check_memory("a 10 x 10 grid", 800)
+    >>> check_memory("the potential grid (4 arrays of 8192 x 8192 cells)", 4 * 8 * 8192**2)
+    ... # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    course_lib._validate.MemoryBudgetError: the potential grid (4 arrays of ... needs 2,048 MiB, ...
+    """
+    if budget_mib is None:
+        budget = _budget_mib
+    else:
+        budget = _real("budget_mib", budget_mib, "a number of MiB > 0")
+        if not budget > 0:
+            raise ValueError(f"budget_mib must be a number of MiB > 0, got {_show(budget_mib)}")
+    need = _real("nbytes", nbytes, "a number of bytes") / MIB
+    if need > budget:
+        raise MemoryBudgetError(
+            f"{what} needs {need:,.0f} MiB, more than the memory budget of {budget:,.0f} MiB; "
+            "use a coarser resolution, or raise the budget with "
+            "course_lib.set_memory_budget(mib)"
+        )

@@ -123,12 +123,21 @@ def test_just_outside_the_boundary_by_rounding_is_accepted():
     assert arm.forward(a, b)[1] == pytest.approx([x, 0.0])
 
 
-@pytest.mark.parametrize("bad", [0, -1, float("nan"), float("inf"), "x"])
+@pytest.mark.parametrize("bad", [0, -1, float("nan"), float("inf"), 1e400])
 def test_bad_lengths_are_refused(bad):
     with pytest.raises(ValueError, match="l1"):
         Arm(bad, 1)
     with pytest.raises(ValueError, match="l2"):
         Arm(1, bad)
+
+
+@pytest.mark.parametrize("bad", ["x", "35", True, None, [35]])
+def test_lengths_of_the_wrong_type_are_a_type_error(bad):
+    # Arm(True, 35) was an arm of length 1
+    with pytest.raises(TypeError, match="l1"):
+        Arm(bad, 35)
+    with pytest.raises(TypeError, match="l2"):
+        Arm(35, bad)
 
 
 def test_bad_base_and_branch_are_refused():
