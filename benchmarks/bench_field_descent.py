@@ -15,6 +15,15 @@ The slow baselines are timed once (no warm-up, no median); the library side is a
 - For ``descent_outcomes``: ``gradient_descent`` called once per start, timed on an evenly
   spaced sample of the starts and scaled up to all of them (the note says how many).
 
+- For construction + ``grid()`` (issue 11's speed goal): one bare
+  ``scipy.signal.fftconvolve`` of the same obstacle points (the occupancy as floats) with
+  the same potential kernel, for ``"sum"``; one bare ``scipy.ndimage.distance_transform_edt``
+  of the same occupancy, for ``"max"``. Both are medians timed in the same run, on the 1 deg
+  and 2 deg grids; the goal is a ratio of at most 3 (the ``"sum"`` field computes the
+  potential *and* the two force components, so it does three convolutions' work). The
+  field caches the FFTs of its kernels per (grid, rho0); "cold" rows clear that cache before
+  every call, "warm" rows (what an explorer that changes zeta, eta or the goal sees) do not.
+
 The set-up is :data:`course_lib.scenarios.PATH_1` (2 deg grid unless said otherwise).
 """
 
@@ -25,7 +34,9 @@ import time
 
 import numpy as np
 from _timing import Row, median_time
+from scipy import ndimage, signal
 
+import course_lib.potential as potential_module
 from course_lib.descent import descent_outcomes, gradient_descent
 from course_lib.potential import PotentialField
 from course_lib.scenarios import PATH_1
@@ -74,6 +85,68 @@ def _naive_descent(field: PotentialField, start: np.ndarray, step: float, max_it
         if not field.cspace.is_free(q) or np.linalg.norm(q - field.goal) <= step:
             break
     return np.array(path)
+
+
+def _bare_kernel(field: PotentialField) -> np.ndarray:
+    """The ``"sum"`` potential kernel over every offset within rho0, written out here."""
+    h = field.cspace.step
+    r = min(int(math.ceil(field.rho0 / h)), field.cspace.n - 1)
+    k = np.arange(-r, r + 1) * h
+    rho = np.hypot(k[:, None], k[None, :])
+    near = (rho < field.rho0) & (rho > 0)
+    g = np.where(near, 1 / np.where(near, rho, 1.0) - 1 / field.rho0, 0.0)
+    return 0.5 * field.eta * g * g
+
+
+def _clear_kernel_cache() -> None:
+    for name in ("_kernel_spectrum", "_kernel_floor"):
+        cache = getattr(potential_module, name, None)
+        if cache is not None:
+            cache.cache_clear()
+
+
+def _grid_against_bare(rows: list[Row], resolution_deg: float) -> None:
+    """Construction + grid() against one bare FFT convolution / distance transform."""
+    sc = PATH_1.with_(resolution_deg=resolution_deg)
+    cs = sc.cspace()
+    goal = sc.goal_q()
+    n = cs.n
+    src = cs.occupied.astype(float)
+    probe = PotentialField(cs, goal, sc.zeta, sc.eta, sc.rho0, aggregate="sum")
+    kernel = _bare_kernel(probe)
+    free = ~cs.occupied
+    bare = {
+        "sum": median_time(lambda: signal.fftconvolve(src, kernel, mode="same"), repeat=9),
+        "max": median_time(
+            lambda: ndimage.distance_transform_edt(free, sampling=cs.step), repeat=9
+        ),
+    }
+    tool = {"sum": "one bare fftconvolve", "max": "one bare distance_transform_edt"}
+    for aggregate in ("sum", "max"):
+        for cold in (True, False) if aggregate == "sum" else (True,):
+
+            def build(aggregate=aggregate, cold=cold):
+                if cold:
+                    _clear_kernel_cache()
+                return PotentialField(
+                    cs, goal, sc.zeta, sc.eta, sc.rho0, aggregate=aggregate
+                ).grid()
+
+            t = median_time(build, repeat=9)
+            ratio = t / bare[aggregate]
+            ok = "meets" if ratio <= 3 else "MISSES"
+            label = f'PotentialField(...).grid() "{aggregate}", {n} x {n} ({resolution_deg:g} deg)'
+            if aggregate == "sum":
+                label += ", cold" if cold else ", warm (kernel FFTs cached)"
+            rows.append(
+                Row(
+                    label,
+                    t,
+                    tool[aggregate],
+                    bare[aggregate],
+                    f"{ok} the 3x goal: {ratio:.2f}x the bare call",
+                )
+            )
 
 
 def _once(fn) -> float:
@@ -126,6 +199,10 @@ def run() -> tuple[str, list[Row]]:
                 note="the notebooks' size; no baseline",
             )
         )
+
+    # construction + grid() against one bare FFT convolution / distance transform
+    for res in (1.0, 2.0):
+        _grid_against_bare(rows, res)
 
     # potential() and force() at many points, exact (KD-tree), against the loop
     rng = np.random.default_rng(0)

@@ -17,6 +17,8 @@ __all__ = [
     "AGGREGATES",
     "DEFAULT_MEMORY_BUDGET_MIB",
     "MIB",
+    "CONTACT_RTOL",
+    "MAX_COORDINATE",
 ]
 
 #: One full turn of a joint, radians.
@@ -35,3 +37,15 @@ MIB: int = 2**20
 #: 2 GB; one computation at 512 MiB leaves room for the notebook, its figures and a second
 #: object alive at the same time.
 DEFAULT_MEMORY_BUDGET_MIB: float = 512.0
+
+#: Exact contact rule. Every shape is closed (touching collides) and the workspace box is
+#: closed (lying on a wall is inside); a contact that is exact in real numbers must not be
+#: decided by round-off, which differs between the grid builder and the pointwise test. So
+#: every shape is widened by ``CONTACT_RTOL`` times its scale (``max(1, |coordinates|)``),
+#: 1e-10 units in the course's 100-unit workspace: a thousand times the round-off of the
+#: link positions (about 1e-13) and far below anything drawn, planned or typed.
+CONTACT_RTOL: float = 1e-12
+
+#: The largest coordinate, length or radius (workspace units) the geometry accepts: squares
+#: of larger values lose every digit of a unit-sized distance, and overflow past 1e154.
+MAX_COORDINATE: float = 1e9

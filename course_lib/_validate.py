@@ -34,10 +34,12 @@ __all__ = [
     "configuration",
     "configurations",
     "path",
+    "finite_array",
     "check_memory",
     "MemoryBudgetError",
     "set_memory_budget",
     "memory_budget",
+    "readonly",
 ]
 
 
@@ -277,6 +279,23 @@ def _finite(name: str, arr: NDArray, rule: str, value: Any) -> None:
         )
 
 
+def finite_array(name: str, value: Any, what: str = "finite numbers") -> NDArray[np.float64]:
+    """``value`` as a fresh float array of any shape, every entry finite.
+
+    Examples
+    --------
+    >>> finite_array("alpha", [0, 1]).tolist()
+    [0.0, 1.0]
+    >>> finite_array("alpha", None)
+    Traceback (most recent call last):
+    ...
+    TypeError: alpha must be finite numbers, got NoneType None
+    """
+    arr = _float_array(name, value, what)
+    _finite(name, arr, what, value)
+    return arr
+
+
 def pair(
     name: str, value: Any, what: str = "a pair of finite numbers (x, y)"
 ) -> tuple[float, float]:
@@ -356,6 +375,30 @@ def path(name: str, value: Any) -> NDArray[np.float64]:
         raise ValueError(f"{name} must be {rule}, got shape {arr.shape}")
     _finite(name, arr, rule, value)
     return arr
+
+
+def readonly(array: Any) -> NDArray[Any]:
+    """A read-only copy of ``array`` that cannot be made writeable again.
+
+    The copy's memory is an immutable ``bytes`` object, so an in-place write (``a *= 2``)
+    raises ``ValueError`` and so does ``a.flags.writeable = True``: an array a shared object
+    hands out stays what it was for every later caller.
+
+    Examples
+    --------
+    >>> a = readonly(np.arange(3.0))
+    >>> a *= 2
+    Traceback (most recent call last):
+    ...
+    ValueError: output array is read-only
+    >>> a.flags.writeable = True
+    Traceback (most recent call last):
+    ...
+    ValueError: cannot set WRITEABLE flag to True of this array
+    """
+    arr = np.asarray(array)
+    out = np.frombuffer(np.ascontiguousarray(arr).tobytes(), dtype=arr.dtype)
+    return out.reshape(arr.shape)
 
 
 # -- the memory budget ------------------------------------------------------------------------

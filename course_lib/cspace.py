@@ -7,18 +7,18 @@ row ``N - 1`` neighbours row ``0``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import number
-from .geometry import Workspace
+from ._constants import TWO_PI
+from ._validate import check_memory, configurations, instance, number, readonly
+from .geometry import Workspace, contact_tolerance
 from .kinematics import Arm
 
-__all__ = ["CSpace", "build_cspace", "MAX_CELLS", "grid_size"]
-
-TWO_PI = 2.0 * np.pi
+__all__ = ["CSpace", "build_cspace", "collides", "MAX_CELLS", "grid_size"]
 
 #: The largest grid ``build_cspace`` agrees to make: 8192 x 8192 cells (0.044 deg). The
 #: occupancy alone is then 64 MiB, and a potential field over it several times that.
@@ -40,7 +40,15 @@ def grid_size(resolution_deg: float) -> int:
     (360, 1440, 514)
     """
     r = number("resolution_deg", resolution_deg, low=0, strict=True, unit="degrees")
-    n = int(round(360.0 / r))
+    side = 360.0 / r  # may be inf for a subnormal resolution
+    limit = math.isqrt(MAX_CELLS)
+    if not side < 1e12:  # far past the limit: say it in floats (no int overflow, no inf)
+        raise ValueError(
+            f"resolution_deg={r:.3g} needs about {side:.3g} samples per joint "
+            f"({side * side:.3g} cells); the limit is {MAX_CELLS:,} cells, i.e. "
+            f"resolution_deg >= {360 / limit:.3f}"
+        )
+    n = int(round(side))
     if n < 3:
         raise ValueError(f"resolution_deg={r:g} gives {n} samples per joint; use at most 120")
     if n * n > MAX_CELLS:
@@ -49,7 +57,7 @@ def grid_size(resolution_deg: float) -> int:
             f"resolution_deg={r:g} needs a {n} x {n} grid ({cells:,} cells, "
             f"{cells / 2**20:,.0f} MiB for the occupancy alone and about "
             f"{cells * 8 * 4 / 2**30:,.1f} GiB for a potential field over it); "
-            f"the limit is {MAX_CELLS:,} cells, i.e. resolution_deg >= {360 / 8192:.3f}"
+            f"the limit is {MAX_CELLS:,} cells, i.e. resolution_deg >= {360 / limit:.3f}"
         )
     return n
 
@@ -68,6 +76,21 @@ class CSpace:
         The grid spacing actually used, ``360 / N`` degrees.
     arm : Arm
     workspace : Workspace
+
+    Notes
+    -----
+    A C-space is shared (``Scenario.cspace()`` caches one for everyone), so its arrays are
+    read-only copies whose memory the caller does not own: an in-place write such as
+    ``cs.alphas *= 180 / np.pi`` raises ``ValueError`` and so does switching the flag back
+    (``cs.alphas.flags.writeable = True``). Convert a copy instead: ``np.degrees(cs.alphas)``.
+
+    Examples
+    --------
+    >>> cs = CSpace.from_occupancy(np.eye(3, dtype=bool))
+    >>> cs.alphas *= 2
+    Traceback (most recent call last):
+    ...
+    ValueError: output array is read-only
     """
 
     occupied: NDArray[np.bool_]
@@ -78,12 +101,28 @@ class CSpace:
     workspace: Workspace
 
     def __post_init__(self) -> None:
-        occ = np.asarray(self.occupied)
-        if occ.ndim != 2 or occ.shape[0] != occ.shape[1] or occ.dtype != bool:
-            raise ValueError(f"occupied must be a square bool array, got {occ.dtype} {occ.shape}")
-        occ = occ.copy() if occ.flags.writeable else occ
-        occ.flags.writeable = False  # planners read the grid; none may write into it
-        object.__setattr__(self, "occupied", occ)
+        occ = self.occupied
+        if not isinstance(occ, np.ndarray) or occ.dtype != bool:
+            raise TypeError(
+                "occupied must be a bool ndarray (CSpace.from_occupancy converts other grids), "
+                f"got {type(occ).__name__}"
+                + (f" of {occ.dtype}" if isinstance(occ, np.ndarray) else "")
+            )
+        if occ.ndim != 2 or occ.shape[0] != occ.shape[1] or occ.shape[0] < 1:
+            raise ValueError(f"occupied must be a square (N, N) bool array, got shape {occ.shape}")
+        n = occ.shape[0]
+        # planners read the grid and everyone shares it: nobody may write into it
+        object.__setattr__(self, "occupied", readonly(occ))
+        for name in ("alphas", "betas"):
+            angles = np.asarray(getattr(self, name))
+            if angles.shape != (n,) or angles.dtype.kind not in "iuf":
+                raise ValueError(f"{name} must be {n} sample angles (radians), got {angles.shape}")
+            if not np.all(np.isfinite(angles)):
+                raise ValueError(f"{name} must be finite")
+            object.__setattr__(self, name, readonly(angles.astype(float)))
+        number("resolution_deg", self.resolution_deg, low=0, strict=True, unit="degrees")
+        instance("arm", self.arm, Arm)
+        instance("workspace", self.workspace, Workspace)
 
     @classmethod
     def from_occupancy(
@@ -100,7 +139,10 @@ class CSpace:
         >>> cs.n, cs.resolution_deg
         (4, 90.0)
         """
-        occ = np.array(occupied, dtype=bool)
+        occ = np.asarray(occupied)
+        if occ.dtype.kind not in "biu":
+            raise TypeError(f"occupied must be a grid of bools (or 0/1), got dtype {occ.dtype}")
+        occ = occ.astype(bool)
         n = occ.shape[0] if occ.ndim == 2 else 0
         angles = np.arange(n) * (TWO_PI / max(n, 1))
         return cls(
@@ -125,28 +167,51 @@ class CSpace:
     def cell_of(self, q: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """Indices ``(i, j)`` of the nearest sample to ``q = (alpha, beta)``, modulo 2*pi.
 
+        Raises ``TypeError`` for what is not numbers and ``ValueError`` for a NaN, an
+        infinity or a last axis other than 2 (there is no nearest sample to those).
+
         Examples
         --------
         >>> cs = build_cspace(Arm(35, 35, base=(50, 10)), Workspace(), resolution_deg=10)
         >>> [int(k) for k in cs.cell_of([np.radians(359), np.radians(14)])]
         [0, 1]
         """
-        q = np.asarray(q, dtype=float)
-        if q.shape[-1:] != (2,):
-            raise ValueError(f"a configuration needs a last axis of 2, got shape {q.shape}")
+        q = configurations("q", q)
         k = np.rint(np.mod(q, TWO_PI) / self.step).astype(np.intp) % self.n
         return k[..., 0], k[..., 1]
 
     def q_of(self, i: ArrayLike, j: ArrayLike) -> NDArray[np.float64]:
-        """The configuration ``(alphas[i], betas[j])`` of cell ``(i, j)``, shape ``(..., 2)``."""
+        """The configuration ``(alphas[i], betas[j])`` of cell ``(i, j)``, shape ``(..., 2)``.
+
+        Indices are integers, taken modulo ``N``.
+
+        Examples
+        --------
+        >>> CSpace.from_occupancy(np.zeros((4, 4), dtype=bool)).q_of(1, 6).round(4).tolist()
+        [1.5708, 3.1416]
+        """
+        for name, k in (("i", i), ("j", j)):
+            if np.asarray(k).dtype.kind not in "iu":
+                raise TypeError(
+                    f"{name} must be an integer cell index (or array of them), got {k!r}"
+                )
         i, j = np.broadcast_arrays(np.asarray(i), np.asarray(j))
         return np.stack([self.alphas[i % self.n], self.betas[j % self.n]], axis=-1)
 
-    def is_free(self, q: ArrayLike) -> NDArray[np.bool_] | bool:
-        """True where the nearest sample to ``q`` is free."""
+    def is_free(self, q: ArrayLike) -> NDArray[np.bool_]:
+        """True where the nearest sample to ``q`` is free.
+
+        Always a bool ndarray of shape ``q.shape[:-1]`` (0-d for one configuration; use
+        ``bool(cs.is_free(q))`` or ``if cs.is_free(q):`` for one).
+
+        Examples
+        --------
+        >>> cs = CSpace.from_occupancy(np.eye(4, dtype=bool))
+        >>> cs.is_free([0.0, 0.0]), cs.is_free([[0.0, 0.0], [0.0, np.pi]]).tolist()
+        (array(False), [False, True])
+        """
         i, j = self.cell_of(q)
-        free = ~self.occupied[i, j]
-        return bool(free) if np.ndim(free) == 0 else free
+        return np.asarray(~self.occupied[i, j])
 
     @property
     def extent_deg(self) -> tuple[float, float, float, float]:
@@ -157,6 +222,9 @@ class CSpace:
 
 def collides(arm: Arm, workspace: Workspace, alpha: ArrayLike, beta: ArrayLike) -> NDArray:
     """The exact collision test at any configurations (broadcasting), no grid.
+
+    The same contact rule as :func:`build_cspace` (see :mod:`course_lib.geometry`): at every
+    sample of a C-space the two agree.
 
     Examples
     --------
@@ -195,8 +263,12 @@ def build_cspace(arm: Arm, workspace: Workspace, resolution_deg: float = 1.0) ->
 
     Raises
     ------
+    TypeError
+        For an ``arm`` that is not an :class:`Arm` or a ``workspace`` that is not a
+        :class:`Workspace`, or a resolution that is not a number.
     ValueError
-        Before allocating anything large, when the grid would exceed :data:`MAX_CELLS`.
+        Before allocating anything large, when the grid would exceed :data:`MAX_CELLS`
+        (a :class:`~course_lib._validate.MemoryBudgetError` when over the memory budget).
 
     Examples
     --------
@@ -206,11 +278,10 @@ def build_cspace(arm: Arm, workspace: Workspace, resolution_deg: float = 1.0) ->
     >>> bool(cs.is_free([np.pi / 2, 0.0])), bool(cs.is_free([-np.pi / 2, 0.0]))
     (True, False)
     """
-    if not isinstance(arm, Arm):
-        raise ValueError(f"arm must be an Arm, got {arm!r}")
-    if not isinstance(workspace, Workspace):
-        raise ValueError(f"workspace must be a Workspace, got {workspace!r}")
+    instance("arm", arm, Arm)
+    instance("workspace", workspace, Workspace)
     n = grid_size(resolution_deg)
+    check_memory(f"build_cspace at {resolution_deg:g} deg ({n} x {n} cells)", 3 * n * n)
     angles = np.arange(n) * (TWO_PI / n)
     base = np.asarray(arm.base)
     elbows = base + arm.l1 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
@@ -224,7 +295,9 @@ def build_cspace(arm: Arm, workspace: Workspace, resolution_deg: float = 1.0) ->
         np.hypot(*(elbows - np.asarray(c)).T) <= arm.l2 + r
         for c, r in (ob.bounding_circle for ob in workspace.obstacles)
     ]
-    xmin, xmax, ymin, ymax = workspace.bounds
+    # the box with the same contact tolerance as Workspace.segment_collides
+    tol = contact_tolerance(*workspace.bounds)
+    xmin, xmax, ymin, ymax = np.add(workspace.bounds, (-tol, tol, -tol, tol))
     # alpha_i - beta_j = (i - j) d, so link 2's direction is a table look-up, not trig: row
     # n - 1 - i of these windows over the reversed, doubled table holds (i - j) mod n, j = 0..
     l2_cos, l2_sin = (

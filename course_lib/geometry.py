@@ -2,6 +2,13 @@
 
 Every shape is a *closed* set: a link that only touches an obstacle collides. The workspace
 box is closed too: a link lying on a wall is still inside it, one point beyond is outside.
+One rule decides an exact contact, whatever computed the link: each shape (and the box) is
+widened by ``CONTACT_RTOL = 1e-12`` times its scale, ``max(1, |coordinates|)``, so a
+contact that is exact on paper (integer set-ups make many) is a contact for
+:func:`~course_lib.cspace.build_cspace` and :func:`~course_lib.cspace.collides` alike,
+not a coin toss of round-off. In the 100-unit workspace that is 1e-10 units.
+
+Coordinates, lengths and radii are finite numbers of at most ``1e9`` in size.
 
 All segment tests take endpoint arrays ``p`` and ``q`` with a last axis of 2 that broadcast
 against each other, and return a boolean array of the broadcast leading shape.
@@ -16,9 +23,25 @@ from typing import Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import number
+from ._constants import CONTACT_RTOL, MAX_COORDINATE
+from ._validate import instance, number, pair
 
-__all__ = ["Circle", "Rectangle", "Workspace", "Obstacle"]
+__all__ = ["Circle", "Rectangle", "Workspace", "Obstacle", "contact_tolerance"]
+
+
+def contact_tolerance(*coordinates: float) -> float:
+    """How far a shape is widened for the exact-contact rule: ``CONTACT_RTOL * max(1, |c|)``.
+
+    Examples
+    --------
+    >>> contact_tolerance(0.0, 100.0, -5.0)
+    1e-10
+    """
+    return CONTACT_RTOL * max([1.0] + [abs(c) for c in coordinates])
+
+
+def _coordinate(name: str, value: object, *, low: float | None = None) -> float:
+    return number(name, value, low=-MAX_COORDINATE if low is None else low, high=MAX_COORDINATE)
 
 
 def _split(p: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray]:
@@ -55,7 +78,7 @@ def segment_in_box(
 ) -> NDArray[np.bool_]:
     """True where the segment lies wholly inside the closed box ``(xmin, xmax, ymin, ymax)``.
 
-    The box is convex, so this is: both endpoints inside.
+    The box is convex, so this is: both endpoints inside (within the contact tolerance).
 
     Examples
     --------
@@ -63,7 +86,8 @@ def segment_in_box(
     [True, False]
     """
     p, q = _split(p, q)
-    xmin, xmax, ymin, ymax = box
+    tol = contact_tolerance(*box)
+    xmin, xmax, ymin, ymax = box[0] - tol, box[1] + tol, box[2] - tol, box[3] + tol
 
     def inside(r: NDArray) -> NDArray:
         x, y = r[..., 0], r[..., 1]
@@ -93,22 +117,23 @@ class Circle:
     radius: float
 
     def __post_init__(self) -> None:
-        try:
-            cx, cy = self.center
-        except (TypeError, ValueError):
-            raise ValueError(f"center must be a pair (x, y), got {self.center!r}") from None
-        object.__setattr__(self, "center", (number("center x", cx), number("center y", cy)))
-        r = number("radius", self.radius)
-        if r < 0:
-            raise ValueError(f"radius must be >= 0, got {self.radius!r}")
-        object.__setattr__(self, "radius", r)
+        cx, cy = pair("center", self.center, "a pair of finite numbers (x, y)")
+        object.__setattr__(
+            self, "center", (_coordinate("center x", cx), _coordinate("center y", cy))
+        )
+        object.__setattr__(self, "radius", _coordinate("radius", self.radius, low=0))
+
+    @property
+    def _tol(self) -> float:
+        cx, cy = self.center
+        return contact_tolerance(cx, cy, self.radius)
 
     def segment_hits(self, p: ArrayLike, q: ArrayLike) -> NDArray[np.bool_]:
         """True where the closed segment ``p``-``q`` touches the disc.
 
         The squared distance from the centre to the nearest point of the segment is compared
-        with ``radius**2`` (component arrays, no square roots: this is the hot loop of
-        ``build_cspace``).
+        with ``(radius + tol)**2``, ``tol`` the contact tolerance (component arrays, no square
+        roots: this is the hot loop of ``build_cspace``).
         """
         p, q = _split(p, q)
         px, py = p[..., 0], p[..., 1]
@@ -118,17 +143,19 @@ class Circle:
         t = np.clip((wx * dx + wy * dy) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
         ex = wx - t * dx
         ey = wy - t * dy
-        return ex * ex + ey * ey <= self.radius * self.radius
+        reach = self.radius + self._tol
+        return ex * ex + ey * ey <= reach * reach
 
     @property
     def bounding_circle(self) -> tuple[tuple[float, float], float]:
-        """Centre and radius of a circle containing the obstacle."""
-        return self.center, self.radius
+        """Centre and radius of a circle containing the obstacle (and its contact band)."""
+        return self.center, self.radius + 2 * self._tol
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """True where a point lies in the closed disc."""
+        """True where a point lies in the closed disc (within the contact tolerance)."""
         pts = np.asarray(points, dtype=float)
-        return np.hypot(pts[..., 0] - self.center[0], pts[..., 1] - self.center[1]) <= self.radius
+        d = np.hypot(pts[..., 0] - self.center[0], pts[..., 1] - self.center[1])
+        return d <= self.radius + self._tol
 
 
 @dataclass(frozen=True)
@@ -149,7 +176,7 @@ class Rectangle:
 
     def __post_init__(self) -> None:
         for name in ("xmin", "xmax", "ymin", "ymax"):
-            object.__setattr__(self, name, number(name, getattr(self, name)))
+            object.__setattr__(self, name, _coordinate(name, getattr(self, name)))
         if self.xmin > self.xmax:
             raise ValueError(f"xmin ({self.xmin:g}) must not exceed xmax ({self.xmax:g})")
         if self.ymin > self.ymax:
@@ -162,11 +189,13 @@ class Rectangle:
         each slab in turn; it meets the rectangle when the surviving interval is non-empty.
         """
         p, q = _split(p, q)
+        tol = self._tol
         d = q - p
         lo = np.zeros(np.broadcast_shapes(p.shape, q.shape)[:-1])
         hi = np.ones_like(lo)
         ok = np.ones(lo.shape, dtype=bool)
-        for axis, (a, b) in enumerate(((self.xmin, self.xmax), (self.ymin, self.ymax))):
+        slabs = ((self.xmin - tol, self.xmax + tol), (self.ymin - tol, self.ymax + tol))
+        for axis, (a, b) in enumerate(slabs):
             s = p[..., axis]
             v = d[..., axis]
             moving = v != 0
@@ -183,16 +212,26 @@ class Rectangle:
         return ok & (lo <= hi)
 
     @property
+    def _tol(self) -> float:
+        return contact_tolerance(self.xmin, self.xmax, self.ymin, self.ymax)
+
+    @property
     def bounding_circle(self) -> tuple[tuple[float, float], float]:
-        """Centre and radius of a circle containing the obstacle."""
+        """Centre and radius of a circle containing the obstacle (and its contact band)."""
         cx, cy = (self.xmin + self.xmax) / 2, (self.ymin + self.ymax) / 2
-        return (cx, cy), math.hypot(self.xmax - cx, self.ymax - cy) * (1 + 1e-12)
+        return (cx, cy), math.hypot(self.xmax - cx, self.ymax - cy) * (1 + 1e-12) + 3 * self._tol
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """True where a point lies in the closed rectangle."""
+        """True where a point lies in the closed rectangle (within the contact tolerance)."""
         pts = np.asarray(points, dtype=float)
         x, y = pts[..., 0], pts[..., 1]
-        return (x >= self.xmin) & (x <= self.xmax) & (y >= self.ymin) & (y <= self.ymax)
+        t = self._tol
+        return (
+            (x >= self.xmin - t)
+            & (x <= self.xmax + t)
+            & (y >= self.ymin - t)
+            & (y <= self.ymax + t)
+        )
 
 
 Obstacle = Union[Circle, Rectangle]  # noqa: UP007 (a runtime alias; X | Y needs 3.10 types)
@@ -220,21 +259,33 @@ class Workspace:
     obstacles: tuple[Obstacle, ...] = ()
 
     def __post_init__(self) -> None:
-        try:
-            xmin, xmax, ymin, ymax = (float(b) for b in self.bounds)
-        except (TypeError, ValueError):
-            raise ValueError(
-                f"bounds must be (xmin, xmax, ymin, ymax), got {self.bounds!r}"
-            ) from None
-        for name, v in zip(("xmin", "xmax", "ymin", "ymax"), (xmin, xmax, ymin, ymax)):
-            number(f"bounds {name}", v)
+        bounds = self.bounds
+        if not isinstance(bounds, (tuple, list, np.ndarray)):
+            raise TypeError(
+                f"bounds must be (xmin, xmax, ymin, ymax), got {type(bounds).__name__} {bounds!r}"
+            )
+        if len(bounds) != 4:
+            raise ValueError(f"bounds must be (xmin, xmax, ymin, ymax), got {bounds!r}")
+        xmin, xmax, ymin, ymax = (
+            _coordinate(f"bounds {name}", v)
+            for name, v in zip(("xmin", "xmax", "ymin", "ymax"), bounds)
+        )
         if not (xmin < xmax and ymin < ymax):
-            raise ValueError(f"bounds need xmin < xmax and ymin < ymax, got {self.bounds!r}")
+            raise ValueError(f"bounds need xmin < xmax and ymin < ymax, got {bounds!r}")
         object.__setattr__(self, "bounds", (xmin, xmax, ymin, ymax))
+        if isinstance(self.obstacles, (Circle, Rectangle)):
+            raise TypeError(
+                "obstacles must be a sequence of Circle or Rectangle, got one "
+                f"{type(self.obstacles).__name__}; write obstacles=[{self.obstacles!r}]"
+            )
+        if not isinstance(self.obstacles, (tuple, list)):
+            raise TypeError(
+                "obstacles must be a sequence (list or tuple) of Circle or Rectangle, got "
+                f"{type(self.obstacles).__name__} {self.obstacles!r}"
+            )
         obstacles = tuple(self.obstacles)
-        for ob in obstacles:
-            if not isinstance(ob, (Circle, Rectangle)):
-                raise ValueError(f"obstacles must be Circle or Rectangle, got {ob!r}")
+        for k, ob in enumerate(obstacles):
+            instance(f"obstacles[{k}]", ob, (Circle, Rectangle), "a Circle or a Rectangle")
         object.__setattr__(self, "obstacles", obstacles)
 
     def segment_collides(self, p: ArrayLike, q: ArrayLike) -> NDArray[np.bool_]:
@@ -247,7 +298,8 @@ class Workspace:
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """True where a point is inside the box and outside every obstacle."""
         pts = np.asarray(points, dtype=float)
-        xmin, xmax, ymin, ymax = self.bounds
+        tol = contact_tolerance(*self.bounds)
+        xmin, xmax, ymin, ymax = np.add(self.bounds, (-tol, tol, -tol, tol))
         x, y = pts[..., 0], pts[..., 1]
         ok = (x >= xmin) & (x <= xmax) & (y >= ymin) & (y <= ymax)
         for ob in self.obstacles:

@@ -11,18 +11,16 @@ Angles are radians. Every function broadcasts over leading array axes.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import number
+from ._constants import ELBOWS, MAX_COORDINATE, TWO_PI
+from ._validate import choice, finite_array, number, pair
 
 __all__ = ["Arm", "UnreachableError"]
-
-TWO_PI = 2.0 * np.pi
 
 # Targets this close (relative to l1 + l2) to the edge of the reachable annulus count as on it:
 # the arm is stretched or folded and both elbow branches coincide.
@@ -40,9 +38,17 @@ class Arm:
     Parameters
     ----------
     l1, l2 : float
-        Link lengths in workspace units; positive and finite.
+        Link lengths in workspace units; positive, at most 1e9 (a bool is not a length).
     base : (float, float)
-        Position of the shoulder joint in workspace units.
+        Position of the shoulder joint in workspace units, finite.
+
+    Raises
+    ------
+    TypeError
+        For a length or base that is not numbers.
+    ValueError
+        For a length that is not positive, not finite or over 1e9, a base that is not two
+        finite numbers.
 
     Examples
     --------
@@ -57,14 +63,14 @@ class Arm:
     base: tuple[float, float] = field(default=(0.0, 0.0))
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "l1", number("l1", self.l1, low=0, strict=True, unit="a length"))
-        object.__setattr__(self, "l2", number("l2", self.l2, low=0, strict=True, unit="a length"))
-        try:
-            bx, by = (float(c) for c in self.base)
-        except (TypeError, ValueError):
-            raise ValueError(f"base must be a pair of numbers (x, y), got {self.base!r}") from None
-        if not (math.isfinite(bx) and math.isfinite(by)):
-            raise ValueError(f"base must be finite, got {self.base!r}")
+        for name in ("l1", "l2"):
+            length = number(
+                name, getattr(self, name), low=0, strict=True, high=MAX_COORDINATE, unit="a length"
+            )
+            object.__setattr__(self, name, length)
+        bx, by = pair("base", self.base)
+        for name, c in (("base x", bx), ("base y", by)):
+            number(name, c, low=-MAX_COORDINATE, high=MAX_COORDINATE)
         object.__setattr__(self, "base", (bx, by))
 
     @property
@@ -78,12 +84,19 @@ class Arm:
         Parameters
         ----------
         alpha, beta : array_like
-            Joint angles in radians; broadcast against each other.
+            Joint angles in radians, finite; broadcast against each other.
 
         Returns
         -------
         elbow, tip : ndarray
             Shape ``broadcast(alpha, beta).shape + (2,)``, workspace units.
+
+        Raises
+        ------
+        TypeError
+            For angles that are not numbers (``None``, strings).
+        ValueError
+            For a NaN or infinite angle, or shapes that do not broadcast.
 
         Examples
         --------
@@ -92,7 +105,14 @@ class Arm:
         >>> tip.round(6).tolist()
         [[2.0, 0.0], [1.0, 1.0]]
         """
-        a, b = np.broadcast_arrays(np.asarray(alpha, dtype=float), np.asarray(beta, dtype=float))
+        a = finite_array("alpha", alpha, "finite angles in radians")
+        b = finite_array("beta", beta, "finite angles in radians")
+        try:
+            a, b = np.broadcast_arrays(a, b)
+        except ValueError:
+            raise ValueError(
+                f"alpha and beta must broadcast together, got shapes {a.shape} and {b.shape}"
+            ) from None
         base = np.asarray(self.base)
         elbow = base + self.l1 * np.stack([np.cos(a), np.sin(a)], axis=-1)
         ab = a - b
@@ -136,11 +156,15 @@ class Arm:
         >>> bool(np.sin(b) >= 0)
         True
         """
-        if elbow not in ("up", "down"):
-            raise ValueError(f'elbow must be "up" or "down", got {elbow!r}')
-        px, py = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        if not (np.all(np.isfinite(px)) and np.all(np.isfinite(py))):
-            raise ValueError("target coordinates must be finite")
+        choice("elbow", elbow, ELBOWS)
+        px = finite_array("x", x, "finite target coordinates")
+        py = finite_array("y", y, "finite target coordinates")
+        try:
+            px, py = np.broadcast_arrays(px, py)
+        except ValueError:
+            raise ValueError(
+                f"x and y must broadcast together, got shapes {px.shape} and {py.shape}"
+            ) from None
         dx = px - self.base[0]
         dy = py - self.base[1]
         d2 = dx * dx + dy * dy

@@ -33,14 +33,27 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Literal
+from dataclasses import dataclass
+from dataclasses import field as _dc_field
+from functools import lru_cache
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import ndimage, signal
+from scipy import fft as sfft
+from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from ._validate import number
+from ._constants import AGGREGATES, TWO_PI
+from ._validate import (
+    check_memory,
+    choice,
+    configuration,
+    configurations,
+    instance,
+    number,
+    readonly,
+)
 from .cspace import CSpace
 
 __all__ = ["PotentialField"]
@@ -48,6 +61,7 @@ __all__ = ["PotentialField"]
 Aggregate = Literal["max", "sum"]
 
 
+@dataclass(frozen=True, eq=False, repr=False)
 class PotentialField:
     """Attractive plus repulsive potential over a C-space, and its force ``-grad U``.
 
@@ -57,6 +71,7 @@ class PotentialField:
         The sampled configuration space; its occupied samples are the obstacle points.
     goal : array_like, shape (2,)
         Goal configuration ``(alpha, beta)`` in radians; its nearest sample must be free.
+        Stored as a read-only float array.
     zeta : float
         Attractive gain, ``>= 0`` (potential units per radian squared).
     eta : float
@@ -68,6 +83,9 @@ class PotentialField:
 
     Raises
     ------
+    TypeError
+        For a ``cspace`` that is not a :class:`CSpace`, a gain or goal that is not numbers,
+        an ``aggregate`` that is not a string.
     ValueError
         For a non-finite or negative gain, ``rho0 <= 0``, an unknown ``aggregate``, a goal
         of the wrong shape, or a goal whose nearest sample is occupied.
@@ -86,7 +104,10 @@ class PotentialField:
     equally near; there :meth:`force` uses one of them (which one may differ between
     :meth:`force` and :meth:`grid`, which find the nearest point by different methods).
 
-    The object is immutable; :meth:`grid` is computed once and cached.
+    A frozen dataclass, like every other value of the library. What it computes is cached
+    on first use and handed out read-only: :meth:`grid` (FFT convolutions or a distance
+    transform, no KD-tree), :attr:`obstacle_points`, and the KD-tree that the exact queries
+    :meth:`potential` and :meth:`force` use, built only when one of them first needs it.
 
     Examples
     --------
@@ -105,124 +126,76 @@ class PotentialField:
     ((36, 36), (36, 36, 2))
     """
 
-    __slots__ = (
-        "_cspace",
-        "_goal",
-        "_zeta",
-        "_eta",
-        "_rho0",
-        "_aggregate",
-        "_points",
-        "_tree",
-        "_grid",
-        "_dist",
-    )
+    cspace: CSpace
+    goal: NDArray[np.float64]
+    zeta: float
+    eta: float
+    rho0: float
+    aggregate: Aggregate = "max"
+    # lazily computed, read-only results (grid, obstacle points, KD-tree, distances)
+    _cache: dict[str, Any] = _dc_field(default_factory=dict, init=False, repr=False)
 
-    def __init__(
-        self,
-        cspace: CSpace,
-        goal: ArrayLike,
-        zeta: float,
-        eta: float,
-        rho0: float,
-        aggregate: Aggregate = "max",
-    ) -> None:
-        if not isinstance(cspace, CSpace):
-            raise ValueError(f"cspace must be a CSpace, got {type(cspace).__name__}")
-        if aggregate not in ("max", "sum"):
-            raise ValueError(f'aggregate must be "max" or "sum", got {aggregate!r}')
-        zeta = number("zeta", zeta, low=0)
-        eta = number("eta", eta, low=0)
-        rho0 = number("rho0", rho0, low=0, strict=True, unit="radians")
-        try:
-            g = np.array(goal, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"goal must be a configuration (alpha, beta), got {goal!r}") from None
-        if g.shape != (2,):
-            raise ValueError(f"goal must have shape (2,), got {g.shape} from {goal!r}")
-        if not np.all(np.isfinite(g)):
-            raise ValueError(f"goal must be finite, got {goal!r}")
+    def __post_init__(self) -> None:
+        cspace = instance("cspace", self.cspace, CSpace)
+        object.__setattr__(self, "aggregate", choice("aggregate", self.aggregate, AGGREGATES))
+        object.__setattr__(self, "zeta", number("zeta", self.zeta, low=0))
+        object.__setattr__(self, "eta", number("eta", self.eta, low=0))
+        object.__setattr__(
+            self, "rho0", number("rho0", self.rho0, low=0, strict=True, unit="radians")
+        )
+        g = configuration("goal", self.goal)
         if not cspace.is_free(g):
             i, j = (int(k) for k in cspace.cell_of(g))
             raise ValueError(
                 f"goal {tuple(g.tolist())} rad lies in the occupied cell ({i}, {j}); "
                 "the goal must be a free configuration"
             )
-        g.flags.writeable = False
-        ii, jj = np.nonzero(cspace.occupied)
-        points = np.stack([cspace.alphas[ii], cspace.betas[jj]], axis=-1)
-        points.flags.writeable = False
-        object.__setattr__(self, "_cspace", cspace)
-        object.__setattr__(self, "_goal", g)
-        object.__setattr__(self, "_zeta", zeta)
-        object.__setattr__(self, "_eta", eta)
-        object.__setattr__(self, "_rho0", rho0)
-        object.__setattr__(self, "_aggregate", aggregate)
-        object.__setattr__(self, "_points", points)
-        object.__setattr__(self, "_tree", cKDTree(points) if len(points) else None)
-        object.__setattr__(self, "_grid", None)
-        object.__setattr__(self, "_dist", None)
-
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError("PotentialField is immutable")
+        object.__setattr__(self, "goal", readonly(g))
 
     def __repr__(self) -> str:
         return (
-            f"PotentialField(N={self._cspace.n}, goal={tuple(np.round(self._goal, 4).tolist())}, "
-            f"zeta={self._zeta:g}, eta={self._eta:g}, rho0={self._rho0:g}, "
-            f"aggregate={self._aggregate!r})"
+            f"PotentialField(N={self.cspace.n}, goal={tuple(np.round(self.goal, 4).tolist())}, "
+            f"zeta={self.zeta:g}, eta={self.eta:g}, rho0={self.rho0:g}, "
+            f"aggregate={self.aggregate!r})"
         )
 
-    # -- read-only parameters -------------------------------------------------------------
-    @property
-    def cspace(self) -> CSpace:
-        """The C-space the field is built on."""
-        return self._cspace
-
-    @property
-    def goal(self) -> NDArray[np.float64]:
-        """The goal configuration, radians, shape ``(2,)`` (read-only array)."""
-        return self._goal
-
-    @property
-    def zeta(self) -> float:
-        """Attractive gain."""
-        return self._zeta
-
-    @property
-    def eta(self) -> float:
-        """Repulsive gain."""
-        return self._eta
-
-    @property
-    def rho0(self) -> float:
-        """Radius of influence in radians."""
-        return self._rho0
-
-    @property
-    def aggregate(self) -> str:
-        """``"max"`` or ``"sum"``."""
-        return self._aggregate
+    def _cached(self, key: str, make: Any) -> Any:
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
 
     @property
     def obstacle_points(self) -> NDArray[np.float64]:
-        """The obstacle points: samples of the occupied cells, shape ``(M, 2)``, radians."""
-        return self._points
+        """The obstacle points: samples of the occupied cells, shape ``(M, 2)``, radians.
+
+        Read-only (computed once, on first use).
+        """
+
+        def make() -> NDArray[np.float64]:
+            cs = self.cspace
+            ii, jj = np.nonzero(cs.occupied)
+            return readonly(np.stack([cs.alphas[ii], cs.betas[jj]], axis=-1))
+
+        return self._cached("points", make)
+
+    @property
+    def _tree(self) -> cKDTree | None:
+        """The KD-tree of the obstacle points, built when an exact query first needs it."""
+        pts = self.obstacle_points
+        return self._cached("tree", lambda: cKDTree(pts) if len(pts) else None)
 
     # -- exact evaluation at arbitrary configurations ------------------------------------
     def _evaluate(self, q: ArrayLike) -> tuple[NDArray, NDArray]:
         """Potential ``(...)`` and force ``(..., 2)`` at ``q``, exactly (KD-tree look-ups)."""
-        q = np.asarray(q, dtype=float)
-        if q.shape[-1:] != (2,):
-            raise ValueError(f"a configuration needs a last axis of 2, got shape {q.shape}")
+        q = configurations("q", q)
         shape = q.shape[:-1]
         flat = q.reshape(-1, 2)
         m = len(flat)
-        d_goal = flat - self._goal
-        pot = 0.5 * self._zeta * (d_goal[:, 0] * d_goal[:, 0] + d_goal[:, 1] * d_goal[:, 1])
-        force = -self._zeta * d_goal
-        if self._tree is not None and self._eta > 0 and m:
-            if self._aggregate == "max":
+        d_goal = flat - self.goal
+        pot = 0.5 * self.zeta * (d_goal[:, 0] * d_goal[:, 0] + d_goal[:, 1] * d_goal[:, 1])
+        force = -self.zeta * d_goal
+        if self.eta > 0 and m and self.cspace.occupied.any():
+            if self.aggregate == "max":
                 rep_pot, rep_force, on_point = self._repulsion_max(flat)
             else:
                 rep_pot, rep_force, on_point = self._repulsion_sum(flat)
@@ -233,28 +206,15 @@ class PotentialField:
         return pot.reshape(shape), force.reshape(shape + (2,))
 
     def _terms(self, d: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-        """Repulsive potential and force of obstacle points at offsets ``d = q - q_k``.
-
-        Returns ``(potential, force, on_point)``; terms with ``rho >= rho0`` or
-        ``rho == 0`` are zero (the latter flagged in ``on_point``).
-        """
-        rho = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
-        on_point = rho == 0
-        near = (rho < self._rho0) & ~on_point
-        safe = np.where(near, rho, 1.0)
-        gap = np.where(near, 1.0 / safe - 1.0 / self._rho0, 0.0)
-        pot = 0.5 * self._eta * gap * gap
-        coef = self._eta * gap / (safe * safe * safe)
-        return pot, coef[:, None] * d, on_point
+        """Repulsive potential, force and on-point flags of obstacle points at ``d = q - q_k``."""
+        return _terms(d, self.rho0, self.eta)
 
     def _nearest_distance_grid(self) -> NDArray[np.float64]:
         """Distance from every sample to its nearest obstacle sample (cached)."""
-        if self._dist is None:
-            cs = self._cspace
-            dist = ndimage.distance_transform_edt(~cs.occupied, sampling=cs.step)
-            dist.flags.writeable = False
-            object.__setattr__(self, "_dist", dist)
-        return self._dist
+        cs = self.cspace
+        return self._cached(
+            "dist", lambda: readonly(ndimage.distance_transform_edt(~cs.occupied, sampling=cs.step))
+        )
 
     def _maybe_near(self, flat: NDArray) -> NDArray[np.intp]:
         """Indices of the rows of ``flat`` that may have an obstacle point within ``rho0``.
@@ -264,14 +224,14 @@ class PotentialField:
         triangle inequality gives ``rho(q) >= D[s] - |q - s|``; rows where that bound is
         at least ``rho0`` (with a margin for round-off) are certainly out of reach.
         """
-        cs = self._cspace
+        cs = self.cspace
         n = cs.n
         i = np.clip(np.rint(flat[:, 0] / cs.step), 0, n - 1).astype(np.intp)
         j = np.clip(np.rint(flat[:, 1] / cs.step), 0, n - 1).astype(np.intp)
         da = flat[:, 0] - cs.alphas[i]
         db = flat[:, 1] - cs.betas[j]
         bound = self._nearest_distance_grid()[i, j] - np.sqrt(da * da + db * db)
-        return np.flatnonzero(bound < self._rho0 * (1 + 1e-9) + 1e-12)
+        return np.flatnonzero(bound < self.rho0 * (1 + 1e-9) + 1e-12)
 
     def _repulsion_max(self, flat: NDArray) -> tuple[NDArray, NDArray, NDArray]:
         pot = np.zeros(len(flat))
@@ -280,11 +240,13 @@ class PotentialField:
         near = self._maybe_near(flat)
         if near.size == 0:
             return pot, force, on_point
-        dist, idx = self._tree.query(flat[near], k=1, distance_upper_bound=self._rho0)
+        tree = self._tree
+        assert tree is not None  # there are obstacle points (the caller checked)
+        dist, idx = tree.query(flat[near], k=1, distance_upper_bound=self.rho0)
         found = np.isfinite(dist)
         if np.any(found):
             rows = near[found]
-            p, f, on = self._terms(flat[rows] - self._points[idx[found]])
+            p, f, on = self._terms(flat[rows] - self.obstacle_points[idx[found]])
             pot[rows] = p
             force[rows] = f
             on_point[rows] = on
@@ -298,13 +260,15 @@ class PotentialField:
         near = self._maybe_near(flat)
         if near.size == 0:
             return pot, force, on_point
-        lists = self._tree.query_ball_point(flat[near], r=self._rho0, return_sorted=True)
+        tree = self._tree
+        assert tree is not None
+        lists = tree.query_ball_point(flat[near], r=self.rho0, return_sorted=True)
         counts = np.fromiter((len(x) for x in lists), dtype=np.intp, count=near.size)
         total = int(counts.sum())
         if total:
             idx = np.fromiter(itertools.chain.from_iterable(lists), dtype=np.intp, count=total)
             owner = np.repeat(near, counts)
-            p, f, on = self._terms(flat[owner] - self._points[idx])
+            p, f, on = self._terms(flat[owner] - self.obstacle_points[idx])
             pot = np.bincount(owner, weights=p, minlength=m)
             force = np.stack(
                 [
@@ -377,12 +341,21 @@ class PotentialField:
         return self._evaluate(q)
 
     # -- the whole grid at once -----------------------------------------------------------
-    def grid(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def grid(
+        self, *, budget_mib: float | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Potential and force at every C-space sample, without a loop over obstacle points.
 
         ``"sum"`` convolves the occupancy with radial kernels (the potential term and the
-        two force components as functions of the offset, FFT convolution); ``"max"`` takes
-        the nearest occupied sample of every cell from a Euclidean distance transform.
+        two force components as functions of the offset, by FFT, the kernels' transforms
+        cached per grid and ``rho0``); ``"max"`` takes the nearest occupied sample of every
+        cell from a Euclidean distance transform and the term of that offset.
+
+        Parameters
+        ----------
+        budget_mib : float, optional, keyword-only
+            Memory budget of this computation in MiB; default the library's budget
+            (512 MiB, see ``course_lib.set_memory_budget``).
 
         Returns
         -------
@@ -390,6 +363,11 @@ class PotentialField:
             ``potential[i, j]`` at ``(alphas[i], betas[j])``; ``inf`` in occupied cells.
         force : ndarray, shape (N, N, 2)
             ``(0, 0)`` in occupied cells. Read-only arrays, computed once and cached.
+
+        Raises
+        ------
+        MemoryBudgetError
+            Before allocating, when the grid would need more than the budget.
 
         Examples
         --------
@@ -402,67 +380,163 @@ class PotentialField:
         ...     cs.alphas, cs.betas, indexing="ij"), axis=-1))[~occ]))
         True
         """
-        if self._grid is None:
+        if "grid" not in self._cache:
+            n = self.cspace.n
+            if self.aggregate == "sum":
+                size = _fft_size(n, self._kernel_radius())
+                # 9 half spectra (source, 4 kernels, 4 products) and about 10 n x n arrays
+                need, arrays = 9 * 8 * size * size + 10 * 8 * n * n, f"FFTs of {size} x {size}"
+            else:
+                need, arrays = 14 * 8 * n * n, "about 14 float arrays"
+            check_memory(
+                f"PotentialField.grid() on a {n} x {n} C-space ({arrays} and {n} x {n} cells)",
+                need,
+                budget_mib=budget_mib,
+            )
             pot, force = self._compute_grid()
-            pot.flags.writeable = False
-            force.flags.writeable = False
-            object.__setattr__(self, "_grid", (pot, force))
-        return self._grid
+            self._cache["grid"] = (readonly(pot), readonly(force))
+        return self._cache["grid"]
+
+    def _kernel_radius(self) -> int:
+        """Offsets (in cells) of the kernel: every offset with ``h * |k| < rho0``, < n."""
+        cs = self.cspace
+        return min(int(math.ceil(self.rho0 / cs.step)), cs.n - 1)
 
     def _compute_grid(self) -> tuple[NDArray, NDArray]:
-        cs = self._cspace
+        cs = self.cspace
         occ = cs.occupied
         n = cs.n
-        da = cs.alphas[:, None] - self._goal[0]
-        db = cs.betas[None, :] - self._goal[1]
-        pot = 0.5 * self._zeta * (da * da + db * db)
-        force = np.stack(np.broadcast_arrays(-self._zeta * da, -self._zeta * db), axis=-1)
-        if occ.any() and self._eta > 0:
-            if self._aggregate == "max":
-                rep_pot, rep_force = self._grid_max()
+        da = cs.alphas[:, None] - self.goal[0]
+        db = cs.betas[None, :] - self.goal[1]
+        pot = 0.5 * self.zeta * (da * da + db * db)
+        force = np.empty((n, n, 2))
+        force[..., 0] = -self.zeta * da
+        force[..., 1] = -self.zeta * db
+        if self.eta > 0 and occ.any():
+            if self.aggregate == "max":
+                rep_pot, rep_fa, rep_fb = self._grid_max()
             else:
-                rep_pot, rep_force = self._grid_sum()
-            pot = pot + rep_pot
-            force = force + rep_force
-        pot = np.where(occ, np.inf, pot)
-        force = np.where(occ[..., None], 0.0, force)
-        assert pot.shape == (n, n)
+                rep_pot, rep_fa, rep_fb = self._grid_sum()
+            pot += rep_pot
+            force[..., 0] += rep_fa
+            force[..., 1] += rep_fb
+        pot[occ] = np.inf
+        force[occ] = 0.0
         return pot, force
 
-    def _grid_max(self) -> tuple[NDArray, NDArray]:
-        cs = self._cspace
-        occ = cs.occupied
-        # Distance to the nearest zero of ~occ, i.e. to the nearest occupied sample.
-        _, (ni, nj) = ndimage.distance_transform_edt(
-            ~occ, sampling=cs.step, return_distances=True, return_indices=True
-        )
-        d = np.stack(
-            [cs.alphas[:, None] - cs.alphas[ni], cs.betas[None, :] - cs.betas[nj]], axis=-1
-        )
-        p, f, _ = self._terms(d.reshape(-1, 2))
-        return p.reshape(occ.shape), f.reshape(occ.shape + (2,))
-
-    def _grid_sum(self) -> tuple[NDArray, NDArray]:
-        cs = self._cspace
+    def _grid_max(self) -> tuple[NDArray, NDArray, NDArray]:
+        cs = self.cspace
         occ = cs.occupied
         n = cs.n
-        h = cs.step
-        # Offsets (in cells) of the kernel: every offset with h*|k| < rho0, at most n - 1.
-        r = min(int(math.ceil(self._rho0 / h)), n - 1)
-        k = np.arange(-r, r + 1)
-        offsets = np.stack(np.meshgrid(k * h, k * h, indexing="ij"), axis=-1)
-        kp, kf, _ = self._terms(offsets.reshape(-1, 2))
-        kp = kp.reshape(2 * r + 1, 2 * r + 1)
-        kf = kf.reshape(2 * r + 1, 2 * r + 1, 2)
-        src = occ.astype(float)
-        # out[q] = sum_k occ[k] * K[q - k]: a convolution; "same" keeps the grid centred.
-        rep_pot = signal.fftconvolve(src, kp, mode="same")
-        rep_fa = signal.fftconvolve(src, kf[..., 0], mode="same")
-        rep_fb = signal.fftconvolve(src, kf[..., 1], mode="same")
+        # indices of the nearest zero of ~occ, i.e. of the nearest occupied sample
+        ni, nj = ndimage.distance_transform_edt(
+            ~occ, sampling=cs.step, return_distances=False, return_indices=True
+        )
+        # The term depends only on the offset in cells; offsets beyond the kernel's radius
+        # r are beyond rho0 and land on the zero border of the padded tables.
+        r = self._kernel_radius()
+        kp, kfa, kfb = (np.pad(t, 1) for t in _offset_tables(cs.step, self.rho0, self.eta, r))
+        w = 2 * r + 3
+        ki = np.clip(np.arange(n)[:, None] - ni, -r - 1, r + 1)
+        kj = np.clip(np.arange(n)[None, :] - nj, -r - 1, r + 1)
+        flat = (ki + (r + 1)) * w + (kj + (r + 1))
+        return kp.ravel()[flat], kfa.ravel()[flat], kfb.ravel()[flat]
+
+    def _grid_sum(self) -> tuple[NDArray, NDArray, NDArray]:
+        cs = self.cspace
+        n = cs.n
+        r = self._kernel_radius()
+        size = _fft_size(n, r)
+        # out[q] = sum_k occ[k] * K[q - k]: a linear convolution, padded to `size`; only the
+        # n x n centre of the result is transformed back.
+        src = sfft.fft(sfft.rfft(cs.occupied.astype(float), n=size, axis=1), n=size, axis=0)
+
+        def back(spectrum: NDArray) -> NDArray:
+            rows = sfft.ifft(src * spectrum, axis=0)[r : r + n]
+            return sfft.irfft(rows, n=size, axis=1)[:, r : r + n]
+
+        rep_pot, rep_fa, rep_fb = (
+            self.eta * back(_kernel_spectrum(n, self.rho0, r, size, which))
+            for which in ("potential", "force a", "force b")
+        )
         # FFT round-off leaves tiny values where no obstacle point is within rho0: clear
-        # them using the exact nearest distance.
-        far = self._nearest_distance_grid() >= self._rho0
+        # them. Every cell with an obstacle point within rho0 has a repulsive potential of
+        # at least the kernel's smallest nonzero value, kmin; the round-off of an FFT
+        # convolution is below u * log2(size) * |occ|_2 * |kernel|_2 (u the unit round-off).
+        # When kmin / 2 clears that bound by a wide margin, kmin / 2 separates the two;
+        # otherwise a convolution with the indicator of the disc counts the points.
+        kmin, knorm = _kernel_floor(n, self.rho0, r)
+        noise = np.finfo(float).eps * math.log2(size) * math.sqrt(cs.occupied.sum()) * knorm
+        if 0.5 * kmin > _ROUNDOFF_SAFETY * noise:
+            far = rep_pot < 0.5 * kmin * self.eta
+        else:
+            far = back(_kernel_spectrum(n, self.rho0, r, size, "count")) < 0.5
         rep_pot[far] = 0.0
         rep_fa[far] = 0.0
         rep_fb[far] = 0.0
-        return rep_pot, np.stack([rep_fa, rep_fb], axis=-1)
+        return rep_pot, rep_fa, rep_fb
+
+
+#: How far the FFT round-off bound must stay below half the smallest kernel value for the
+#: potential itself to tell cells within rho0 of an obstacle point from the others.
+_ROUNDOFF_SAFETY = 1000.0
+
+
+def _fft_size(n: int, r: int) -> int:
+    """The padded FFT length of a linear convolution of ``n`` samples with ``2r + 1``."""
+    return int(sfft.next_fast_len(n + 2 * r, real=True))
+
+
+def _terms(d: NDArray, rho0: float, eta: float) -> tuple[NDArray, NDArray, NDArray]:
+    """Repulsive potential and force of obstacle points at offsets ``d = q - q_k``, ``(K, 2)``.
+
+    Returns ``(potential, force, on_point)``; terms with ``rho >= rho0`` or ``rho == 0`` are
+    zero (the latter flagged in ``on_point``).
+    """
+    rho = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+    on_point = rho == 0
+    near = (rho < rho0) & ~on_point
+    safe = np.where(near, rho, 1.0)
+    gap = np.where(near, 1.0 / safe - 1.0 / rho0, 0.0)
+    pot = 0.5 * eta * gap * gap
+    coef = eta * gap / (safe * safe * safe)
+    return pot, coef[:, None] * d, on_point
+
+
+def _offset_tables(
+    step: float, rho0: float, eta: float, r: int
+) -> tuple[NDArray, NDArray, NDArray]:
+    """Potential and force terms of an obstacle point at every offset ``(k, l)`` cells,
+    ``|k|, |l| <= r``, as ``(2r + 1, 2r + 1)`` tables (0 beyond ``rho0`` and at 0)."""
+    k = np.arange(-r, r + 1) * step
+    offsets = np.stack(np.meshgrid(k, k, indexing="ij"), axis=-1).reshape(-1, 2)
+    kp, kf, _ = _terms(offsets, rho0, eta)
+    shape = (2 * r + 1, 2 * r + 1)
+    return kp.reshape(shape), kf[:, 0].reshape(shape), kf[:, 1].reshape(shape)
+
+
+@lru_cache(maxsize=16)
+def _kernel_spectrum(n: int, rho0: float, r: int, size: int, which: str) -> NDArray:
+    """FFT of one ``"sum"`` kernel for ``eta = 1`` ("potential", "force a", "force b", or
+    "count": the indicator of offsets within rho0), zero-padded to ``size x size``.
+
+    Cached, since an explorer rebuilds fields with other gains or goals on the same grid.
+    """
+    step = TWO_PI / n
+    if which == "count":
+        k = np.arange(-r, r + 1) * step
+        kernel = (np.hypot(k[:, None], k[None, :]) < rho0).astype(float)
+    else:
+        tables = _offset_tables(step, rho0, 1.0, r)
+        kernel = tables[("potential", "force a", "force b").index(which)]
+    out = sfft.fft(sfft.rfft(kernel, n=size, axis=1), n=size, axis=0)
+    out.flags.writeable = False  # private to this module, never handed out
+    return out
+
+
+@lru_cache(maxsize=16)
+def _kernel_floor(n: int, rho0: float, r: int) -> tuple[float, float]:
+    """The smallest nonzero value and the 2-norm of the ``"sum"`` potential kernel, eta = 1."""
+    kp = _offset_tables(TWO_PI / n, rho0, 1.0, r)[0]
+    positive = kp[kp > 0]
+    return (float(positive.min()) if positive.size else 0.0), float(np.sqrt(np.sum(kp * kp)))

@@ -227,16 +227,184 @@ def test_a_grid_too_fine_is_refused_before_allocating():
     assert build_cspace is not None and n == 8192
 
 
-@pytest.mark.parametrize("bad", [0, -1, float("nan"), float("inf"), 200, "fine"])
+@pytest.mark.parametrize("bad", [0, -1, float("nan"), float("inf"), 200, 1e-300, 5e-324])
 def test_bad_resolutions_are_refused(bad):
+    # 1e-300 overflowed the guard's own message (OverflowError), 5e-324 its int(round(inf))
     with pytest.raises(ValueError, match="resolution_deg"):
         build_cspace(Arm(35, 35), Workspace(), resolution_deg=bad)
 
 
+@pytest.mark.parametrize("bad", ["fine", None, True])
+def test_resolutions_of_the_wrong_type_are_a_type_error(bad):
+    with pytest.raises(TypeError, match="resolution_deg"):
+        build_cspace(Arm(35, 35), Workspace(), resolution_deg=bad)
+
+
 def test_bad_arguments_are_refused():
-    with pytest.raises(ValueError, match="arm"):
+    with pytest.raises(TypeError, match="arm must be an Arm"):
         build_cspace("arm", Workspace())
-    with pytest.raises(ValueError, match="workspace"):
+    with pytest.raises(TypeError, match="workspace must be a Workspace"):
         build_cspace(Arm(1, 1), None)
     with pytest.raises(ValueError, match="square"):
         CSpace.from_occupancy(np.zeros((3, 4), dtype=bool))
+
+
+# ---- one rule for exact contact (issue 10) --------------------------------------------------
+
+
+def _integer_set_ups(seed, count):
+    """Random set-ups with integer lengths, base, circles and rectangles: exact contacts
+    (a link tangent to a disc, a tip on a corner or a wall) are common in such data."""
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        l1, l2 = (int(v) for v in rng.integers(5, 40, 2))
+        base = tuple(int(v) for v in rng.integers(20, 80, 2))
+        obstacles = []
+        for _ in range(int(rng.integers(1, 3))):
+            if rng.random() < 0.5:
+                c = tuple(int(v) for v in rng.integers(0, 100, 2))
+                obstacles.append(Circle(c, int(rng.integers(1, 15))))
+            else:
+                x0, y0 = (int(v) for v in rng.integers(0, 90, 2))
+                w, h = (int(v) for v in rng.integers(1, 20, 2))
+                obstacles.append(Rectangle(x0, x0 + w, y0, y0 + h))
+        yield Arm(l1, l2, base=base), Workspace(obstacles=obstacles)
+
+
+def test_build_cspace_and_collides_agree_exactly_on_integer_set_ups():
+    # Before one contact rule, 18 of these 400 set-ups differed in one or two cells.
+    resolutions = [90, 45, 30, 15, 10]
+    differing = []
+    for k, (arm, ws) in enumerate(_integer_set_ups(0, 400)):
+        cs = build_cspace(arm, ws, resolution_deg=resolutions[k % 5])
+        a, b = np.meshgrid(cs.alphas, cs.betas, indexing="ij")
+        if np.any(collides(arm, ws, a, b) != cs.occupied):
+            differing.append(k)
+    assert differing == []
+
+
+# An exact reference: on the 90 deg grid every link is axis-parallel and, with integer data,
+# every coordinate is an integer, so the contact question is answered in exact arithmetic.
+_UNIT = {0: (1, 0), 1: (0, 1), 2: (-1, 0), 3: (0, -1)}
+
+
+def _exact_hits_circle(p, q, c, strict):
+    from fractions import Fraction
+
+    (px, py), (qx, qy) = p, q
+    cx, cy, r = int(c.center[0]), int(c.center[1]), int(c.radius)
+    dx, dy = qx - px, qy - py
+    dd = dx * dx + dy * dy
+    t = Fraction(0) if dd == 0 else Fraction((cx - px) * dx + (cy - py) * dy, dd)
+    t = min(Fraction(1), max(Fraction(0), t))
+    ex, ey = px + t * dx - cx, py + t * dy - cy
+    return ex * ex + ey * ey < r * r if strict else ex * ex + ey * ey <= r * r
+
+
+def _exact_hits_rect(p, q, r, strict):
+    # an axis-parallel segment meets the rectangle when their x and y ranges overlap
+    le = (lambda u, v: u < v) if strict else (lambda u, v: u <= v)  # noqa: E731
+    return (
+        le(min(p[0], q[0]), r.xmax)
+        and le(r.xmin, max(p[0], q[0]))
+        and le(min(p[1], q[1]), r.ymax)
+        and le(r.ymin, max(p[1], q[1]))
+    )
+
+
+def _exact_collides(arm, ws, i, j, strict=False):
+    """Exact test at (i, j) on the 90 deg grid; ``strict`` counts touching as free (and a
+    link on a wall as outside), so the two differ exactly at contacts."""
+    bx, by = (int(v) for v in arm.base)
+    ux, uy = _UNIT[i % 4]
+    vx, vy = _UNIT[(i - j) % 4]
+    elbow = (bx + int(arm.l1) * ux, by + int(arm.l1) * uy)
+    tip = (elbow[0] + int(arm.l2) * vx, elbow[1] + int(arm.l2) * vy)
+    xmin, xmax, ymin, ymax = ws.bounds
+    if strict:
+        inside = all(xmin < z[0] < xmax and ymin < z[1] < ymax for z in (elbow, tip))
+    else:
+        inside = all(xmin <= z[0] <= xmax and ymin <= z[1] <= ymax for z in (elbow, tip))
+    if not inside:
+        return True
+    for ob in ws.obstacles:
+        hits = _exact_hits_circle if isinstance(ob, Circle) else _exact_hits_rect
+        if hits((bx, by), elbow, ob, strict) or hits(elbow, tip, ob, strict):
+            return True
+    return False
+
+
+def test_touching_collides_on_the_exact_integer_reference():
+    occupied_mismatch, contacts = [], 0
+    for k, (arm, ws) in enumerate(_integer_set_ups(1, 400)):
+        cs = build_cspace(arm, ws, resolution_deg=90)
+        a, b = np.meshgrid(cs.alphas, cs.betas, indexing="ij")
+        pointwise = collides(arm, ws, a, b)
+        for i in range(4):
+            for j in range(4):
+                expected = _exact_collides(arm, ws, i, j)
+                contacts += expected != _exact_collides(arm, ws, i, j, strict=True)
+                if cs.occupied[i, j] != expected or pointwise[i, j] != expected:
+                    occupied_mismatch.append((k, i, j))
+    assert occupied_mismatch == []
+    assert contacts > 50  # the data really exercise exact contact
+
+
+# ---- shared, read-only for good; finite input ------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["alphas", "betas", "occupied"])
+def test_cspace_arrays_cannot_be_written_or_unlocked(name):
+    cs = build_cspace(Arm(35, 35, base=(50, 10)), Workspace(), resolution_deg=10)
+    before = getattr(cs, name).copy()
+    arr = getattr(cs, name)
+    with pytest.raises(ValueError, match="read-only"):
+        if name == "occupied":
+            arr |= True
+        else:
+            arr *= 180 / np.pi  # a student converting to degrees for a plot
+    with pytest.raises(ValueError, match="WRITEABLE"):
+        arr.flags.writeable = True
+    with pytest.raises(ValueError):
+        arr.base.flags.writeable = True if isinstance(arr.base, np.ndarray) else False
+        np.asarray(arr.base)[...] = 0  # nor through the memory behind it
+    np.testing.assert_array_equal(getattr(cs, name), before)
+
+
+def test_the_caller_keeps_its_own_arrays():
+    occ = np.zeros((6, 6), dtype=bool)
+    cs = CSpace.from_occupancy(occ)
+    occ[0, 0] = True  # the caller's array is still writeable, and the C-space a copy
+    assert not cs.occupied[0, 0]
+
+
+def test_is_free_always_returns_a_bool_ndarray():
+    cs = CSpace.from_occupancy(np.eye(4, dtype=bool))
+    one = cs.is_free([0.0, 0.0])
+    assert isinstance(one, np.ndarray) and one.shape == () and one.dtype == bool
+    assert not one
+    many = cs.is_free(np.zeros((2, 3, 2)))
+    assert isinstance(many, np.ndarray) and many.shape == (2, 3) and many.dtype == bool
+
+
+@pytest.mark.parametrize("bad", [[np.nan, 0.0], [0.0, np.inf], [[0.0, 0.0], [-np.inf, 1.0]]])
+def test_cell_of_and_is_free_refuse_nan_and_inf(bad):
+    # before: an arbitrary cell (NaN cast to an integer index)
+    cs = CSpace.from_occupancy(np.zeros((8, 8), dtype=bool))
+    with pytest.raises(ValueError, match="q must be"):
+        cs.cell_of(bad)
+    with pytest.raises(ValueError, match="q must be"):
+        cs.is_free(bad)
+
+
+@pytest.mark.parametrize("bad", [None, "ab", [0.0, None]])
+def test_cell_of_refuses_what_is_not_numbers(bad):
+    cs = CSpace.from_occupancy(np.zeros((8, 8), dtype=bool))
+    with pytest.raises(TypeError, match="q must be"):
+        cs.cell_of(bad)
+
+
+def test_q_of_wants_integer_cells():
+    cs = CSpace.from_occupancy(np.zeros((8, 8), dtype=bool))
+    with pytest.raises(TypeError, match="i must be an integer"):
+        cs.q_of(1.5, 2)

@@ -92,11 +92,34 @@ def test_broadcasting_shapes():
         (lambda: Rectangle(0, float("inf"), 0, 1), "xmax"),
         (lambda: Workspace(bounds=(0, 0, 0, 1)), "bounds"),
         (lambda: Workspace(bounds=(0, 1, 0)), "bounds"),
-        (lambda: Workspace(obstacles=["rock"]), "obstacles"),
+        (lambda: Circle((0, 0), 1e154), "radius"),
+        (lambda: Circle((1e10, 0), 1), "center x"),
+        (lambda: Rectangle(0, 1e300, 0, 1), "xmax"),
+        (lambda: Workspace(bounds=(0, 1e12, 0, 1)), "bounds"),
     ],
 )
 def test_invalid_shapes_name_the_value(make, match):
     with pytest.raises(ValueError, match=match):
+        make()
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda: Workspace(obstacles=["rock"]), r"obstacles\[0\] must be a Circle or a Rectangle"),
+        # one obstacle, not a list of them: said so, not a deep "not iterable"
+        (lambda: Workspace(obstacles=Circle((40, 55), 8)), r"obstacles=\[Circle"),
+        (lambda: Workspace(obstacles=None), "obstacles must be a sequence"),
+        (lambda: Workspace(bounds=None), "bounds"),
+        (lambda: Workspace(bounds=(0, "100", 0, 100)), "bounds xmax"),
+        (lambda: Circle(None, 1), "center"),
+        (lambda: Circle((0, 0), "8"), "radius"),
+        (lambda: Circle((0, 0), True), "radius"),
+        (lambda: Rectangle(0, 1, None, 1), "ymin"),
+    ],
+)
+def test_shapes_of_the_wrong_type_are_a_type_error(make, match):
+    with pytest.raises(TypeError, match=match):
         make()
 
 

@@ -154,3 +154,44 @@ def test_arm_is_frozen_and_hashable():
     with pytest.raises(AttributeError):
         arm.l1 = 5
     assert hash(arm) == hash(Arm(1.0, 2.0, base=(3.0, 4.0)))
+
+
+@pytest.mark.parametrize(
+    ("alpha", "beta", "error", "match"),
+    [
+        (None, 0.0, TypeError, "alpha"),  # before: NaN positions
+        (0.0, "x", TypeError, "beta"),
+        (np.nan, 0.0, ValueError, "alpha"),
+        (0.0, [0.0, np.inf], ValueError, "beta"),
+        ([0.0, 1.0], [0.0, 1.0, 2.0], ValueError, "broadcast"),
+    ],
+)
+def test_forward_refuses_what_is_not_finite_angles(alpha, beta, error, match):
+    with pytest.raises(error, match=match):
+        Arm(35, 35).forward(alpha, beta)
+
+
+def test_inverse_names_its_bad_arguments():
+    arm = Arm(35, 35)
+    with pytest.raises(TypeError, match="elbow"):
+        arm.inverse(10, 10, elbow=None)
+    with pytest.raises(ValueError, match="elbow"):
+        arm.inverse(10, 10, elbow="sideways")
+    with pytest.raises(TypeError, match="x must be"):
+        arm.inverse(None, 10)
+    with pytest.raises(ValueError, match="y must be"):
+        arm.inverse(10, np.nan)
+
+
+@pytest.mark.parametrize(
+    ("base", "error"),
+    [
+        (None, TypeError),
+        ((1, 2, 3), ValueError),
+        ((0, np.nan), ValueError),
+        ((1e300, 0), ValueError),
+    ],
+)
+def test_bad_bases_are_refused(base, error):
+    with pytest.raises(error, match="base"):
+        Arm(35, 35, base=base)

@@ -295,7 +295,6 @@ def cs() -> CSpace:
         ({"zeta": float("nan")}, "zeta"),
         ({"eta": -2.0}, "eta.*-2.0"),
         ({"eta": float("inf")}, "eta"),
-        ({"eta": "lots"}, "eta.*lots"),
         ({"aggregate": "mean"}, "aggregate.*mean"),
         ({"goal": (1.0, 2.0, 3.0)}, "goal"),
         ({"goal": (np.nan, 1.0)}, "goal"),
@@ -308,6 +307,26 @@ def test_bad_parameters_raise_value_error(cs: CSpace, kwargs: dict, match: str) 
         PotentialField(cs, **args)
 
 
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"eta": "lots"}, "eta.*lots"),
+        ({"zeta": True}, "zeta"),
+        ({"rho0": None}, "rho0"),
+        ({"aggregate": 1}, "aggregate"),
+        ({"goal": None}, "goal"),
+        ({"goal": "ab"}, "goal"),
+    ],
+)
+def test_parameters_of_the_wrong_type_raise_type_error(
+    cs: CSpace, kwargs: dict, match: str
+) -> None:
+    args = {"goal": (0.2, 0.2), "zeta": 1.0, "eta": 0.1, "rho0": 0.5, "aggregate": "max"}
+    args.update(kwargs)
+    with pytest.raises(TypeError, match=match):
+        PotentialField(cs, **args)
+
+
 def test_goal_in_an_occupied_cell_raises(cs: CSpace) -> None:
     goal = cs.q_of(5, 6)
     with pytest.raises(ValueError, match=r"goal .*occupied cell \(5, 6\)"):
@@ -315,7 +334,7 @@ def test_goal_in_an_occupied_cell_raises(cs: CSpace) -> None:
 
 
 def test_cspace_must_be_a_cspace() -> None:
-    with pytest.raises(ValueError, match="CSpace"):
+    with pytest.raises(TypeError, match="cspace must be a CSpace"):
         PotentialField(np.zeros((4, 4), dtype=bool), (0, 0), 1.0, 1.0, 1.0)
 
 
@@ -339,3 +358,103 @@ def test_inputs_are_not_mutated(cs: CSpace) -> None:
     field.force(q)
     field.potential(q)
     np.testing.assert_array_equal(q, before)
+
+
+# ------------------------------------------------- frozen value, lazy KD-tree, read-only
+def test_field_is_a_frozen_dataclass_with_its_constructor_kept(cs: CSpace) -> None:
+    import dataclasses
+
+    field = PotentialField(cs, (0.2, 0.2), 1.0, 0.1, 0.5, "sum")
+    assert dataclasses.is_dataclass(field)
+    assert (field.zeta, field.eta, field.rho0, field.aggregate) == (1.0, 0.1, 0.5, "sum")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        field.rho0 = 1.0
+    pot = field.grid()[0]
+    other = dataclasses.replace(field, eta=0.5)  # a new field computes its own grid
+    assert other.eta == 0.5 and other.grid()[0] is not pot
+    assert not np.array_equal(other.grid()[0][~cs.occupied], pot[~cs.occupied])
+
+
+@pytest.mark.parametrize("aggregate", AGGREGATES)
+def test_grid_builds_no_kd_tree(monkeypatch: pytest.MonkeyPatch, aggregate: str) -> None:
+    import course_lib.potential as potential
+
+    def no_tree(*args: object, **kwargs: object) -> None:
+        raise AssertionError("grid() built a KD-tree")
+
+    monkeypatch.setattr(potential, "cKDTree", no_tree)
+    field = random_field(3, aggregate)
+    field.grid()
+    with pytest.raises(AssertionError, match="KD-tree"):
+        field.force(field.obstacle_points[0] + 0.01)  # an exact query near an obstacle does
+
+
+@pytest.mark.parametrize("aggregate", AGGREGATES)
+def test_handed_out_arrays_cannot_be_written_or_unlocked(aggregate: str) -> None:
+    field = random_field(5, aggregate)
+    pot, force = field.grid()
+    for arr in (pot, force, field.obstacle_points, field.goal):
+        before = arr.copy()
+        with pytest.raises(ValueError, match="read-only"):
+            arr *= 2.0
+        with pytest.raises(ValueError, match="WRITEABLE"):
+            arr.flags.writeable = True
+        np.testing.assert_array_equal(arr, before)
+
+
+@pytest.mark.parametrize("aggregate", AGGREGATES)
+@pytest.mark.parametrize("bad", [[np.nan, 0.0], [0.0, np.inf], [[0.1, 0.1], [np.nan, np.nan]]])
+def test_exact_queries_refuse_nan_and_inf(aggregate: str, bad: list) -> None:
+    # before: an IndexError from deep inside the neighbour search
+    field = random_field(2, aggregate)
+    for query in (field.force, field.potential, field.potential_and_force):
+        with pytest.raises(ValueError, match="q must be"):
+            query(bad)
+    with pytest.raises(TypeError, match="q must be"):
+        field.force(None)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_sum_grid_is_exactly_attractive_beyond_rho0_on_both_round_off_rules(
+    monkeypatch: pytest.MonkeyPatch, seed: int
+) -> None:
+    import course_lib.potential as potential
+
+    results = []
+    for safety in (potential._ROUNDOFF_SAFETY, math.inf):  # threshold rule, counting rule
+        monkeypatch.setattr(potential, "_ROUNDOFF_SAFETY", safety)
+        field = random_field(seed, "sum")
+        results.append(field.grid())
+    cs, goal = field.cspace, field.goal
+    q = samples(cs)
+    pts = field.obstacle_points
+    nearest = np.hypot(*(q.reshape(-1, 1, 2) - pts[None]).transpose(2, 0, 1)).min(axis=1)
+    far = (nearest >= field.rho0).reshape(cs.n, cs.n)
+    near = ~far & ~cs.occupied
+    assert far.any() and near.any()
+    da = cs.alphas[:, None] - goal[0]
+    db = cs.betas[None, :] - goal[1]
+    attract = 0.5 * field.zeta * (da * da + db * db)
+    for pot, force in results:
+        np.testing.assert_array_equal(pot[far], attract[far])
+        np.testing.assert_array_equal(
+            force[far][:, 0], np.broadcast_to(-field.zeta * da, attract.shape)[far]
+        )
+        assert np.all(pot[near] > attract[near])
+    np.testing.assert_allclose(results[0][0][near], results[1][0][near], rtol=1e-12)
+
+
+def test_grid_refuses_a_computation_over_the_memory_budget() -> None:
+    from course_lib._validate import MemoryBudgetError, set_memory_budget
+
+    for aggregate in AGGREGATES:
+        field = random_field(1, aggregate, n=64)
+        with pytest.raises(MemoryBudgetError, match=r"64 x 64 .*MiB.*budget of"):
+            field.grid(budget_mib=0.01)
+        old = set_memory_budget(0.01)
+        try:
+            with pytest.raises(MemoryBudgetError):
+                field.grid()
+        finally:
+            set_memory_budget(old)
+        assert field.grid()[0].shape == (64, 64)  # refused, not broken
