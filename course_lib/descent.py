@@ -3,10 +3,14 @@
 From the start, ``q <- q + step * F(q) / |F(q)|`` until one of the stop rules fires. After
 every step, in this order:
 
-1. ``"collision"``: the new ``q`` lies in an occupied cell (its nearest sample, angles
-   taken modulo ``2*pi`` as :meth:`CSpace.is_free` does, is occupied). The descent stops
-   there and the colliding configuration **is** the last point of the path, so a plot
-   shows where it went in.
+1. ``"collision"``: the step entered an occupied cell. Every cell the straight step from
+   the old ``q`` to the new one passes through is checked (cells are the squares of side
+   ``2*pi/N`` around the samples, angles taken modulo ``2*pi`` as :meth:`CSpace.is_free`
+   does), so a step longer than an obstacle is thick cannot jump over it. The descent
+   stops there and the colliding configuration **is** the last point of the path, so a
+   plot shows where it went in: the new ``q`` when it lies in an occupied cell, otherwise
+   the first point of the step inside the occupied cell it crossed (that last step is
+   then shorter than ``step``).
 2. ``"reached"``: the new ``q`` is within ``tol`` (default ``step``) of the goal.
 3. ``"local_minimum"``: the descent is not making progress. The rule: after at least
    ``window`` steps, the net displacement over the last ``window`` steps is less than
@@ -14,14 +18,13 @@ every step, in this order:
    worth of net travel in twenty). Stepping back and forth around a minimum of the
    potential, which is what a fixed step does there, moves about one step net at most;
    sliding slowly along an obstacle at more than a tenth of a step per step is still
-   progress. (In a candidate workspace, disc at ``(40, 55)``, a window of 10 with 0.3
-   stopped ``PATH_1`` 0.8 rad short while it was still sliding along the obstacle; with
-   20 and 0.1 it reached the goal.) Also ``"local_minimum"``, without stepping, when the
-   force is exactly zero.
+   progress. A ``window`` longer than ``max_iters`` never fires. Also
+   ``"local_minimum"``, without stepping, when the force is exactly zero.
 
 If none fires within ``max_iters`` steps the status is ``"max_iterations"``. So the
-descent never hangs and never says ``"reached"`` farther than ``tol`` from the goal. A start
-already within ``tol`` of the goal is ``"reached"`` after 0 steps.
+descent never hangs, never says ``"reached"`` farther than ``tol`` from the goal, and
+never says ``"reached"`` for a path that crossed an occupied cell. A start already within
+``tol`` of the goal is ``"reached"`` after 0 steps.
 
 Angles: ``q`` moves on the plain ``(alpha, beta)`` plane, as the field does (not wrapped;
 see :mod:`course_lib.potential`). Only the collision test takes angles modulo ``2*pi``,
@@ -31,21 +34,29 @@ The force is the field's exact :meth:`PotentialField.force` (a KD-tree look-up o
 obstacle points within ``rho0``, skipped for configurations provably farther than ``rho0``
 from every obstacle point), not an interpolation of :meth:`PotentialField.grid`. Both
 :func:`gradient_descent` and :func:`descent_outcomes` use one stepping routine, so their
-results agree exactly. Exact evaluation is fast enough: every free cell of a 2 deg C-space
-(about 11,000 starts) descends in about 0.35 s with ``"max"`` and 1.5 s with ``"sum"``
-(``benchmarks/bench_field_descent.py``).
+results agree exactly; their five parameters (``step``, ``max_iters``, ``tol``,
+``window``, ``min_progress``) are one :class:`DescentOptions`. Timings are in
+``benchmarks/bench_field_descent.py``.
+
+Memory: the buffers (the progress window over every start, the swept-cell test, the
+recorded path) are checked against the memory budget before they are allocated
+(``course_lib.set_memory_budget``).
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import number
+from ._validate import check_memory, configuration, configurations, instance, integer, number
+from .cspace import CSpace
 from .potential import PotentialField
 from .result import PlanResult
 
-__all__ = ["gradient_descent", "descent_outcomes", "basin_map", "STATUSES"]
+__all__ = ["gradient_descent", "descent_outcomes", "basin_map", "DescentOptions", "STATUSES"]
 
 #: The stop reasons, as in :class:`PlanResult`.
 STATUSES = ("reached", "local_minimum", "collision", "max_iterations")
@@ -55,35 +66,60 @@ DEFAULT_WINDOW = 20
 DEFAULT_MIN_PROGRESS = 0.1
 
 
-def _check_args(
-    field: PotentialField,
-    step: float,
-    max_iters: int,
-    tol: float | None,
-    window: int,
-    min_progress: float,
-) -> tuple[float, int, float, int, float]:
-    if not isinstance(field, PotentialField):
-        raise ValueError(f"field must be a PotentialField, got {type(field).__name__}")
-    step = number("step", step, low=0, strict=True, unit="radians")
-    if isinstance(max_iters, bool) or not isinstance(max_iters, (int, np.integer)):
-        raise ValueError(f"max_iters must be an integer >= 0, got {max_iters!r}")
-    if max_iters < 0:
-        raise ValueError(f"max_iters must be >= 0, got {max_iters!r}")
-    tol = step if tol is None else number("tol", tol, low=0, unit="radians")
-    if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
-        raise ValueError(f"window must be an integer >= 1, got {window!r}")
-    min_progress = number("min_progress", min_progress, low=0, high=1)
-    return step, int(max_iters), tol, int(window), min_progress
+@dataclass(frozen=True)
+class DescentOptions:
+    """The parameters of a descent, validated once: the one home of the descent signature.
+
+    :func:`gradient_descent`, :func:`descent_outcomes` and :func:`basin_map` take these as
+    their own arguments (same names, same defaults) and build one of these from them.
+
+    Parameters
+    ----------
+    step : float
+        Step length in radians, ``> 0``.
+    max_iters : int
+        At most this many steps, ``>= 0``.
+    tol : float, optional
+        ``"reached"`` within this distance of the goal, radians, ``>= 0``; ``None`` (the
+        default) means ``step``, and is stored as that number.
+    window : int
+        Steps over which progress is measured, ``>= 1``.
+    min_progress : float
+        ``"local_minimum"`` when the net displacement over ``window`` steps is below
+        ``min_progress * window * step``; in ``[0, 1]``.
+
+    Examples
+    --------
+    >>> DescentOptions(0.1).tol
+    0.1
+    >>> DescentOptions(0.1, window=0)
+    Traceback (most recent call last):
+    ...
+    ValueError: window must be an integer >= 1, got 0
+    """
+
+    step: float
+    max_iters: int = DEFAULT_MAX_ITERS
+    tol: float | None = None
+    window: int = DEFAULT_WINDOW
+    min_progress: float = DEFAULT_MIN_PROGRESS
+
+    def __post_init__(self) -> None:
+        step = number("step", self.step, low=0, strict=True, unit="radians")
+        object.__setattr__(self, "step", step)
+        object.__setattr__(self, "max_iters", integer("max_iters", self.max_iters, low=0))
+        tol = step if self.tol is None else number("tol", self.tol, low=0, unit="radians")
+        object.__setattr__(self, "tol", tol)
+        object.__setattr__(self, "window", integer("window", self.window, low=1))
+        min_progress = number("min_progress", self.min_progress, low=0, high=1)
+        object.__setattr__(self, "min_progress", min_progress)
 
 
 def _check_starts(field: PotentialField, starts: ArrayLike) -> NDArray[np.float64]:
-    q = np.array(starts, dtype=float)
-    if q.ndim != 2 or q.shape[1] != 2:
+    q = configurations("starts", starts)
+    if q.ndim != 2:
         raise ValueError(f"starts must have shape (K, 2), got {q.shape}")
-    if not np.all(np.isfinite(q)):
-        raise ValueError("starts must be finite")
-    free = np.atleast_1d(field.cspace.is_free(q))
+    free = field.cspace.is_free(q)
     if not np.all(free):
         k = int(np.flatnonzero(~free)[0])
         i, j = (int(c) for c in field.cspace.cell_of(q[k]))
@@ -94,24 +130,63 @@ def _check_starts(field: PotentialField, starts: ArrayLike) -> NDArray[np.float6
     return q
 
 
+def _crossings(step: float, h: float) -> int:
+    """Most grid lines of one axis a step of length ``step`` can cross (cells of side h)."""
+    return int(math.floor(step / h)) + 2
+
+
+def _swept_hits(cs: CSpace, p: NDArray, q: NDArray) -> tuple[NDArray, NDArray]:
+    """Which steps ``p -> q`` (rows) pass through an occupied cell, and where first.
+
+    The step is cut where it crosses a cell boundary (the lines halfway between samples,
+    ``(k + 1/2) h``); the midpoint of every piece lies in one cell the step passes through,
+    and every such cell holds a piece. Returns ``(hit, point)``: ``point[k]`` is the
+    midpoint of the first occupied piece of step ``k`` (meaningful where ``hit``).
+    """
+    h = cs.step
+    d = q - p
+    length = float(np.max(np.hypot(d[:, 0], d[:, 1]))) if len(d) else 0.0
+    m = _crossings(length, h)
+    ts = [np.zeros((len(p), 1)), np.ones((len(p), 1))]
+    for axis in (0, 1):
+        lo = np.minimum(p[:, axis], q[:, axis])
+        first = np.ceil(lo / h - 0.5)
+        lines = (first[:, None] + np.arange(m)[None, :] + 0.5) * h
+        moving = d[:, axis] != 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (lines - p[:, axis, None]) / np.where(moving, d[:, axis], 1.0)[:, None]
+        t = np.where(moving[:, None] & (t > 0) & (t < 1), t, 1.0)
+        ts.append(t)
+    t = np.sort(np.concatenate(ts, axis=1), axis=1)
+    mid = 0.5 * (t[:, :-1] + t[:, 1:])
+    pieces = p[:, None, :] + mid[..., None] * d[:, None, :]
+    occupied = ~cs.is_free(pieces)
+    hit = occupied.any(axis=1)
+    first_piece = np.argmax(occupied, axis=1)
+    return hit, pieces[np.arange(len(p)), first_piece]
+
+
 def _descend(
-    field: PotentialField,
-    starts: NDArray[np.float64],
-    step: float,
-    max_iters: int,
-    tol: float,
-    window: int,
-    min_progress: float,
-    record: bool,
-) -> tuple[NDArray, NDArray, NDArray, list[NDArray]]:
+    field: PotentialField, starts: NDArray[np.float64], opts: DescentOptions, record: bool
+) -> tuple[NDArray, NDArray, NDArray, NDArray | None]:
     """The descent from every row of ``starts`` at once.
 
-    Returns ``(status, final, iterations, trail)``; ``trail`` is the list of ``(K, 2)``
-    positions after each step when ``record`` (used with ``K == 1``), else empty.
+    Returns ``(status, final, iterations, trail)``; ``trail`` is the ``(steps + 1, 2)`` path
+    of the first start when ``record`` (used with ``K == 1``), else None.
     """
     cs = field.cspace
     goal = field.goal
+    step, tol, window = opts.step, opts.tol, opts.window
     k = len(starts)
+    # The progress rule needs the last `window` positions of every start; it can only fire
+    # after `window` steps, so a window longer than max_iters needs no buffer at all.
+    progress = window <= opts.max_iters
+    pieces = 2 * _crossings(step * (1 + 1e-9), cs.step) + 1
+    check_memory(
+        f"the descent's buffers ({k:,} starts, a progress window of "
+        f"{window + 1 if progress else 0:,} positions, {pieces} swept pieces per step)",
+        8 * k * (2 * (window + 1) * progress + 8 * pieces + 12),
+    )
     q = starts.copy()
     status = np.full(k, "", dtype="<U14")
     iterations = np.zeros(k, dtype=np.intp)
@@ -119,12 +194,12 @@ def _descend(
     done = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) <= tol
     status[done] = "reached"
     active = np.flatnonzero(~done)
-    # Ring buffer of the last `window` + 1 positions, for the progress rule.
-    history = np.empty((window + 1, k, 2))
-    history[0] = q
-    trail: list[NDArray] = []
-    threshold = min_progress * window * step
-    for t in range(1, max_iters + 1):
+    history = np.empty((window + 1, k, 2)) if progress else np.empty((0, k, 2))
+    if progress:
+        history[0] = q
+    trail = _Trail(q[0]) if record and k else None
+    threshold = opts.min_progress * window * step
+    for t in range(1, opts.max_iters + 1):
         if active.size == 0:
             break
         qa = q[active]
@@ -137,18 +212,23 @@ def _descend(
             active, qa, f, norm = active[keep], qa[keep], f[keep], norm[keep]
             if active.size == 0:
                 break
-        qa = qa + (step / norm)[:, None] * f
-        q[active] = qa
+        new = qa + (step / norm)[:, None] * f
+        hit = ~cs.is_free(new)
+        crossed, inside = _swept_hits(cs, qa, new)
+        jumped = crossed & ~hit  # the step's end is free but it passed an occupied cell
+        new[jumped] = inside[jumped]
+        hit |= crossed
+        q[active] = new
         iterations[active] = t
-        history[t % (window + 1), active] = qa
-        if record:
-            trail.append(qa.copy())
-        hit = ~np.atleast_1d(cs.is_free(qa))
-        d = qa - goal
+        if progress:
+            history[t % (window + 1), active] = new
+        if trail is not None:
+            trail.append(new[0])
+        d = new - goal
         arrived = ~hit & (np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) <= tol)
-        if t >= window:
+        if progress and t >= window:
             back = history[(t - window) % (window + 1), active]
-            m = qa - back
+            m = new - back
             slow = np.sqrt(m[:, 0] * m[:, 0] + m[:, 1] * m[:, 1]) < threshold
             slow &= ~hit & ~arrived
         else:
@@ -158,7 +238,29 @@ def _descend(
         status[active[slow]] = "local_minimum"
         active = active[~(hit | arrived | slow)]
     status[active] = "max_iterations"
-    return status, q, iterations, trail
+    return status, q, iterations, None if trail is None else trail.array()
+
+
+class _Trail:
+    """A growing ``(M, 2)`` path whose every growth is checked against the memory budget."""
+
+    def __init__(self, start: NDArray) -> None:
+        self._data = np.empty((64, 2))
+        self._data[0] = start
+        self._size = 1
+
+    def append(self, q: NDArray) -> None:
+        if self._size == len(self._data):
+            rows = 2 * len(self._data)
+            check_memory(f"the descent's path ({rows:,} configurations)", rows * 16 * 2)
+            grown = np.empty((rows, 2))
+            grown[: self._size] = self._data
+            self._data = grown
+        self._data[self._size] = q
+        self._size += 1
+
+    def array(self) -> NDArray:
+        return self._data[: self._size].copy()
 
 
 def gradient_descent(
@@ -196,12 +298,18 @@ def gradient_descent(
     PlanResult
         ``status`` one of ``"reached"``, ``"local_minimum"``, ``"collision"``,
         ``"max_iterations"``; ``path`` of shape ``(iterations + 1, 2)``, start first (on
-        ``"collision"`` the last point is the colliding one).
+        ``"collision"`` the last point is the colliding one, in an occupied cell).
 
     Raises
     ------
+    TypeError
+        For a ``field`` that is not a :class:`PotentialField`, a start or parameter that is
+        not numbers (``max_iters`` and ``window`` must be integers).
     ValueError
-        For a start in an occupied cell, a non-positive step, a negative ``max_iters``.
+        For a start in an occupied cell or not finite, a non-positive step, a negative
+        ``max_iters``, a ``window`` below 1, a ``min_progress`` outside ``[0, 1]``.
+    MemoryBudgetError
+        Before allocating, when the descent's buffers would exceed the memory budget.
 
     Examples
     --------
@@ -212,17 +320,11 @@ def gradient_descent(
     >>> r.status, r.iterations, r.path[-1].round(6).tolist()
     ('reached', 19, [1.1, 1.0])
     """
-    step, max_iters, tol, window, min_progress = _check_args(
-        field, step, max_iters, tol, window, min_progress
-    )
-    q0 = np.array(start, dtype=float)
-    if q0.shape != (2,):
-        raise ValueError(f"start must have shape (2,), got {q0.shape} from {start!r}")
-    q0 = _check_starts(field, q0[None, :])
-    status, _, iterations, trail = _descend(
-        field, q0, step, max_iters, tol, window, min_progress, record=True
-    )
-    path = np.concatenate([q0] + trail, axis=0)
+    instance("field", field, PotentialField)
+    opts = DescentOptions(step, max_iters, tol, window=window, min_progress=min_progress)
+    q0 = _check_starts(field, configuration("start", start)[None, :])
+    status, _, iterations, path = _descend(field, q0, opts, record=True)
+    assert path is not None
     return PlanResult(str(status[0]), path, int(iterations[0]))
 
 
@@ -267,13 +369,10 @@ def descent_outcomes(
     >>> status.tolist()
     ['local_minimum', 'reached']
     """
-    step, max_iters, tol, window, min_progress = _check_args(
-        field, step, max_iters, tol, window, min_progress
-    )
+    instance("field", field, PotentialField)
+    opts = DescentOptions(step, max_iters, tol, window=window, min_progress=min_progress)
     q0 = _check_starts(field, starts)
-    status, final, _, _ = _descend(
-        field, q0, step, max_iters, tol, window, min_progress, record=False
-    )
+    status, final, _, _ = _descend(field, q0, opts, record=False)
     return status, final
 
 
@@ -313,10 +412,20 @@ def basin_map(
     >>> outcomes.shape, str(outcomes[s.cspace().cell_of(s.goal_q())])
     ((30, 30), 'reached')
     """
+    instance("field", field, PotentialField)
+    opts = DescentOptions(step, max_iters, tol, window=window, min_progress=min_progress)
     cspace = field.cspace
+    n = cspace.n
+    check_memory(f"basin_map's {n} x {n} outcome grid", n * n * (4 * 14 + 16 + 16))
     i, j = np.nonzero(~cspace.occupied)
     status, _ = descent_outcomes(
-        field, cspace.q_of(i, j), step, max_iters, tol, window=window, min_progress=min_progress
+        field,
+        cspace.q_of(i, j),
+        opts.step,
+        opts.max_iters,
+        opts.tol,
+        window=opts.window,
+        min_progress=opts.min_progress,
     )
     outcomes = np.full(cspace.occupied.shape, "occupied", dtype=f"<U{len('max_iterations')}")
     outcomes[i, j] = status

@@ -62,10 +62,20 @@ def check_invariants(field: PotentialField, result, start, step, tol, max_iters)
     np.testing.assert_array_equal(path[0], start)
     assert len(path) == result.iterations + 1
     assert result.iterations <= max_iters
-    # every step has the requested length
-    if len(path) > 1:
-        np.testing.assert_allclose(np.linalg.norm(np.diff(path, axis=0), axis=-1), step)
+    # every step has the requested length, except a last "collision" step that ended early,
+    # at the first point inside an occupied cell it crossed
     free = np.atleast_1d(cs.is_free(path))
+    if len(path) > 1:
+        lengths = np.linalg.norm(np.diff(path, axis=0), axis=-1)
+        if result.status == "collision":
+            assert lengths[-1] <= step * (1 + 1e-12)
+            lengths = lengths[:-1]
+        np.testing.assert_allclose(lengths, step)
+    if len(path) > 1 and result.status != "collision":
+        # no step passed through an occupied cell (fine samples along every step)
+        s = np.linspace(0, 1, 201)[None, :, None]
+        between = path[:-1, None, :] + s * (path[1:] - path[:-1])[:, None, :]
+        assert np.all(cs.is_free(between)), "a step crossed an occupied cell"
     dist = np.linalg.norm(path - field.goal, axis=-1)
     if result.status == "collision":
         assert not free[-1] and np.all(free[:-1])
@@ -179,7 +189,6 @@ def test_max_iters_bounds_the_steps() -> None:
         ({"step": -0.1}, "step.*-0.1"),
         ({"step": float("nan")}, "step"),
         ({"max_iters": -1}, "max_iters"),
-        ({"max_iters": 2.5}, "max_iters"),
         ({"tol": -1.0}, "tol"),
         ({"window": 0}, "window"),
         ({"min_progress": 2.0}, "min_progress"),
@@ -211,8 +220,18 @@ def test_shape_and_type_errors() -> None:
         gradient_descent(field, (1.0, 2.0, 3.0), step=0.1)
     with pytest.raises(ValueError, match="shape"):
         descent_outcomes(field, (1.0, 2.0), step=0.1)
-    with pytest.raises(ValueError, match="PotentialField"):
+    with pytest.raises(TypeError, match="field must be a PotentialField"):
         gradient_descent("field", (1.0, 2.0), step=0.1)
+    for bad in ({"max_iters": 2.5}, {"window": 2.0}, {"step": "0.1"}, {"max_iters": True}):
+        args = {"step": 0.1, **bad}
+        with pytest.raises(TypeError, match=next(iter(bad))):
+            gradient_descent(field, (3.0, 3.0), **args)
+        with pytest.raises(TypeError, match=next(iter(bad))):
+            descent_outcomes(field, [(3.0, 3.0)], **args)
+    with pytest.raises(ValueError, match="start must be"):
+        gradient_descent(field, (np.nan, 2.0), step=0.1)
+    with pytest.raises(TypeError, match="start must be"):
+        gradient_descent(field, None, step=0.1)
 
 
 # ------------------------------------------------------------------------ many starts
@@ -267,3 +286,98 @@ def test_basin_map_agrees_with_single_descents():
     for i, j in free[rng.choice(len(free), 15, replace=False)]:
         assert outcomes[i, j] == gradient_descent(field, cs.q_of(i, j), s.step).status
     assert {"reached", "local_minimum"} <= set(np.unique(outcomes))  # the trap shows
+
+
+# ------------------------------------------------------------- swept cells, memory, options
+def thin_wall_field(eta: float = 0.0) -> PotentialField:
+    """A one-cell wall across the whole alpha range at row 18 of 36 (alpha = pi)."""
+    occ = np.zeros((36, 36), dtype=bool)
+    occ[18, :] = True
+    cs = CSpace.from_occupancy(occ)
+    return PotentialField(cs, goal=(5.0, 2.0), zeta=1.0, eta=eta, rho0=0.3)
+
+
+@pytest.mark.parametrize("cells", [1.5, 2.0, 3.0, 7.3])
+def test_a_long_step_never_jumps_a_one_cell_wall(cells: float) -> None:
+    # before: "reached", the path stepping over the wall (steps longer than it is thick)
+    field = thin_wall_field()
+    cs = field.cspace
+    start = np.array([1.0, 2.0])
+    step = cells * cs.step
+    r = gradient_descent(field, start, step)
+    assert r.status == "collision"
+    assert not cs.is_free(r.path[-1])
+    assert np.all(cs.is_free(r.path[:-1]))
+    assert r.path[-1, 0] == pytest.approx(np.pi, abs=cs.step / 2)  # it stops in the wall
+    check_invariants(field, r, start, step, step, 10_000)
+    status, final = descent_outcomes(field, [start, [1.0, 1.0]], step)
+    assert status.tolist() == ["collision", "collision"]
+    np.testing.assert_array_equal(final[0], r.path[-1])
+
+
+def test_a_diagonal_step_through_one_occupied_cell_is_a_collision() -> None:
+    occ = np.zeros((36, 36), dtype=bool)
+    occ[10, 10] = True  # one occupied cell, alpha and beta in [9.5 h, 10.5 h]
+    cs = CSpace.from_occupancy(occ)
+    h = cs.step
+    # one step of 2 cells from cell (9, 10) to the goal in cell (11, 11) crosses (10, 10)
+    field = PotentialField(cs, goal=(11.4 * h, 10.65 * h), zeta=1.0, eta=0.0, rho0=0.3)
+    start = np.array([9.45 * h, 10.2 * h])
+    r = gradient_descent(field, start, 2.0 * h)
+    assert r.status == "collision" and not cs.is_free(r.path[-1])
+    assert tuple(int(k) for k in cs.cell_of(r.path[-1])) == (10, 10)
+
+
+def test_window_longer_than_max_iters_allocates_nothing_and_never_fires() -> None:
+    # before: gradient_descent(window=10**9) tried to allocate 15 GiB
+    import tracemalloc
+
+    field = open_field()
+    tracemalloc.start()
+    try:
+        r = gradient_descent(field, (4.0, 5.0), 0.1, window=10**9)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert r.status == "reached" and peak < 2**20
+    assert r.iterations == gradient_descent(field, (4.0, 5.0), 0.1).iterations
+
+
+def test_descent_buffers_over_the_budget_are_refused_before_allocating() -> None:
+    from course_lib._validate import MemoryBudgetError
+
+    field = open_field()
+    with pytest.raises(MemoryBudgetError, match="MiB"):
+        gradient_descent(field, (4.0, 5.0), 0.1, max_iters=10**9, window=10**9)
+    with pytest.raises(MemoryBudgetError, match="progress window"):
+        descent_outcomes(field, np.full((100_000, 2), 4.0), 0.1, window=2_000)
+
+
+def test_basin_map_respects_the_memory_budget() -> None:
+    from course_lib import basin_map
+    from course_lib._validate import MemoryBudgetError, set_memory_budget
+
+    old = set_memory_budget(0.01)
+    try:
+        with pytest.raises(MemoryBudgetError, match="36 x 36"):
+            basin_map(open_field(), 0.1)
+    finally:
+        set_memory_budget(old)
+
+
+def test_the_three_signatures_are_the_options() -> None:
+    import dataclasses
+    import inspect
+
+    from course_lib import basin_map
+    from course_lib.descent import DescentOptions
+
+    fields = [(f.name, f.default) for f in dataclasses.fields(DescentOptions)]
+    for fn, skip in ((gradient_descent, 2), (descent_outcomes, 2), (basin_map, 1)):
+        params = list(inspect.signature(fn).parameters.values())[skip:]
+        assert [(p.name, p.default) for p in params] == [
+            (name, inspect.Parameter.empty if default is dataclasses.MISSING else default)
+            for name, default in fields
+        ], fn.__name__
+        kinds = [p.kind for p in params]
+        assert kinds[-2:] == [inspect.Parameter.KEYWORD_ONLY] * 2
