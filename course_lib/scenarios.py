@@ -25,24 +25,6 @@ swing its elbow across, and the straight descent runs into the obstacle's image 
 C-space and stalls there, while the wave-front goes round it (``wrap=False``; 108 steps
 with ``wrap=True``).
 
-How this was chosen (measured with this package, all four set-ups as above):
-
-* The first candidate, the disc at ``(40, 55)``, failed: ``PATH_2`` stalled in a local
-  minimum at ``(169.8, 98.9)`` deg, ``PATH_3`` stalled 0.02 rad from its goal (the goal sits
-  within ``rho0`` of the obstacle's image, which shifts the minimum of the potential), and
-  for the elbow-flip set-up the wave-front found no grid path at all (``wrap=False``).
-* A coarse search (base x in 30..70, y in 0..20; disc centres on a 10-unit grid, radii 5,
-  8, 12; every elbow choice; three gain sets) and then a finer one (ten bases near
-  ``(50, 10)``, disc centres on the tip's start-goal lines, radii 5 to 10) kept the
-  workspaces where all three paths reach the goal *and* pass within ``rho0`` of the disc's
-  C-space image (so the repulsion visibly bends them). Each survivor was re-run under 36
-  variants: ``eta`` in {0.005, 0.01, 0.02} x ``rho0`` in {0.25, 0.3, 0.4} rad x ``step`` in
-  {0.5, 1, 2} deg at 2 deg resolution, plus the nine gain pairs at 1 deg resolution.
-* With the disc at ``(40, 60)``, radius 8, all three paths reach the goal in 36 of 36
-  variants, elbow-up at both ends, and ``LOCAL_MINIMUM`` ends in ``"local_minimum"`` in 36
-  of 36 (and with ``aggregate="sum"`` at 2 deg and 1 deg). With the disc at ``(40, 55)``
-  the same variants gave ``PATH_1`` 25 of 36, ``PATH_2`` 0 of 36, ``PATH_3`` 18 of 36.
-
 The tests in ``tests/test_scenarios.py`` re-check these outcomes.
 """
 
@@ -57,7 +39,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validate import number
+from ._constants import AGGREGATES, ELBOWS
+from ._validate import choice, instance, number, pair
 from .cspace import CSpace, build_cspace, grid_size
 from .descent import gradient_descent
 from .geometry import Circle, Workspace
@@ -97,16 +80,6 @@ def _field(
 ) -> PotentialField:
     # keyed by the C-space object itself (identity); a field caches its grid().
     return PotentialField(cspace, goal, zeta, eta, rho0, aggregate=aggregate)
-
-
-def _pair(name: str, value: Any) -> tuple[float, float]:
-    try:
-        x, y = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a workspace point (x, y), got {value!r}") from None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return x, y
 
 
 @dataclass(frozen=True)
@@ -159,22 +132,19 @@ class Scenario:
     aggregate: Literal["max", "sum"] = "max"
 
     def __post_init__(self) -> None:
-        if not isinstance(self.arm, Arm):
-            raise ValueError(f"arm must be an Arm, got {self.arm!r}")
-        if not isinstance(self.workspace, Workspace):
-            raise ValueError(f"workspace must be a Workspace, got {self.workspace!r}")
-        object.__setattr__(self, "start", _pair("start", self.start))
-        object.__setattr__(self, "goal", _pair("goal", self.goal))
+        instance("arm", self.arm, Arm)
+        instance("workspace", self.workspace, Workspace)
+        point = "a workspace point (x, y) of finite numbers"
+        object.__setattr__(self, "start", pair("start", self.start, point))
+        object.__setattr__(self, "goal", pair("goal", self.goal, point))
         for name in ("start_elbow", "goal_elbow"):
-            if getattr(self, name) not in ("up", "down"):
-                raise ValueError(f'{name} must be "up" or "down", got {getattr(self, name)!r}')
+            choice(name, getattr(self, name), ELBOWS)
         for name, positive in (("zeta", False), ("eta", False), ("rho0", True), ("step", True)):
             value = number(name, getattr(self, name), low=0, strict=positive)
             object.__setattr__(self, name, value)
-        grid_size(self.resolution_deg)  # raises ValueError for a bad resolution
+        grid_size(self.resolution_deg)  # raises for a bad resolution
         object.__setattr__(self, "resolution_deg", float(self.resolution_deg))
-        if self.aggregate not in ("max", "sum"):
-            raise ValueError(f'aggregate must be "max" or "sum", got {self.aggregate!r}')
+        choice("aggregate", self.aggregate, AGGREGATES)
 
     def start_q(self) -> NDArray[np.float64]:
         """The start configuration ``(alpha, beta)``, radians, shape ``(2,)``.
@@ -199,12 +169,47 @@ class Scenario:
         cspace : CSpace, optional
             Default :meth:`cspace`. Fields are cached per C-space object, so repeated calls
             return the same field and its :meth:`PotentialField.grid` is computed once.
+            A C-space given here must be this scenario's: the same arm, workspace and grid.
+
+        Raises
+        ------
+        TypeError
+            For a ``cspace`` that is not a :class:`CSpace`.
+        ValueError
+            For a C-space of another arm, workspace or resolution.
+
+        Examples
+        --------
+        >>> from course_lib.scenarios import PATH_1, PATH_2
+        >>> PATH_1.field().rho0
+        0.3
+        >>> PATH_1.field(PATH_2.cspace())  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: cspace is not this scenario's C-space: its arm is Arm(l1=40.0, ...
         """
-        cs = self.cspace() if cspace is None else cspace
+        cs = self.cspace() if cspace is None else self._own(cspace)
         g = self.goal_q()
         return _field(
             cs, (float(g[0]), float(g[1])), self.zeta, self.eta, self.rho0, self.aggregate
         )
+
+    def _own(self, cspace: Any) -> CSpace:
+        """``cspace`` if it is this scenario's C-space (arm, workspace, grid), else raise."""
+        instance("cspace", cspace, CSpace)
+        n = grid_size(self.resolution_deg)
+        for what, theirs, ours in (
+            ("arm", cspace.arm, self.arm),
+            ("workspace", cspace.workspace, self.workspace),
+            ("grid", f"{cspace.n} x {cspace.n}", f"{n} x {n}"),
+        ):
+            if theirs != ours:
+                raise ValueError(
+                    f"cspace is not this scenario's C-space: its {what} is {theirs!r}, this "
+                    f"scenario's is {ours!r}; use scenario.cspace() (or scenario.with_(...) "
+                    "for another set-up)"
+                )
+        return cspace
 
     def descend(self, cspace: CSpace | None = None, **kwargs: Any) -> PlanResult:
         """:func:`~course_lib.descent.gradient_descent` from :meth:`start_q` with ``step``.

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from course_lib import Arm, build_cspace, check_path, wavefront_path
+from course_lib import Arm, Workspace, build_cspace, check_path, wavefront_path
 from course_lib.potential import PotentialField
 from course_lib.scenarios import (
     ALL,
@@ -117,9 +117,41 @@ def test_field_uses_the_scenario() -> None:
     np.testing.assert_allclose(f.goal, PATH_1.goal_q())
     assert (f.zeta, f.eta, f.rho0, f.aggregate) == (PATH_1.zeta, PATH_1.eta, PATH_1.rho0, "max")
     assert PATH_1.field() is f  # cached: its grid() is computed once
-    other = PATH_1.with_(resolution_deg=5).cspace()
-    g = PATH_1.field(other)
-    assert g.cspace is other
+    own = build_cspace(PATH_1.arm, PATH_1.workspace, PATH_1.resolution_deg)  # equal, not cached
+    assert PATH_1.field(own).cspace is own
+
+
+@pytest.mark.parametrize(
+    ("other", "what"),
+    [
+        (PATH_1.with_(resolution_deg=5), "grid"),  # before: accepted without a word
+        (PATH_2, "arm"),
+        (PATH_1.with_(workspace=Workspace()), "workspace"),
+    ],
+)
+def test_field_refuses_another_scenarios_cspace(other, what) -> None:
+    with pytest.raises(ValueError, match=f"not this scenario's C-space: its {what}"):
+        PATH_1.field(other.cspace())
+    with pytest.raises(ValueError, match="not this scenario's"):
+        PATH_1.descend(other.cspace())
+
+
+def test_field_refuses_what_is_not_a_cspace() -> None:
+    with pytest.raises(TypeError, match="cspace must be a CSpace"):
+        PATH_1.field(np.zeros((180, 180), dtype=bool))
+
+
+def test_what_a_scenario_caches_is_read_only_for_good() -> None:
+    # before: a student's `a = cs.alphas; a *= 180 / np.pi` turned every later plan to degrees
+    cs = PATH_1.cspace()
+    field = PATH_1.field()
+    for arr in (cs.alphas, cs.betas, cs.occupied, field.goal, *field.grid(), field.obstacle_points):
+        with pytest.raises(ValueError, match="read-only"):
+            arr *= 2 if arr.dtype != bool else True
+        with pytest.raises(ValueError):
+            arr.flags.writeable = True
+    assert PATH_1.cspace() is cs and np.allclose(np.diff(cs.alphas), np.radians(2))
+    assert PATH_1.with_(eta=0.02).descend().status == "reached"
 
 
 def test_with_and_validation() -> None:
@@ -135,10 +167,22 @@ def test_with_and_validation() -> None:
         {"resolution_deg": 0.0},
         {"aggregate": "mean"},
         {"start": (1.0,)},
-        {"arm": "arm"},
+        {"goal": (1.0, float("inf"))},
     ]
     for changes in bad:
-        with pytest.raises(ValueError):
+        with pytest.raises(ValueError, match=next(iter(changes))):
+            PATH_1.with_(**changes)
+    wrong_type = [
+        {"arm": "arm"},
+        {"workspace": None},
+        {"start": None},
+        {"goal_elbow": True},
+        {"eta": "0.5"},
+        {"aggregate": None},
+        {"resolution_deg": "2"},
+    ]
+    for changes in wrong_type:
+        with pytest.raises(TypeError, match=next(iter(changes))):
             PATH_1.with_(**changes)
 
 
