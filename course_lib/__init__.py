@@ -10,7 +10,7 @@ from .geometry import Circle, Rectangle, Workspace
 from .kinematics import Arm, UnreachableError
 from .potential import PotentialField
 from .result import PlanResult
-from .wavefront import check_path, wavefront, wavefront_path
+from .wavefront import first_collision, wavefront, wavefront_path
 
 __all__ = [
     "Arm",
@@ -28,7 +28,7 @@ __all__ = [
     "basin_map",
     "wavefront",
     "wavefront_path",
-    "check_path",
+    "first_collision",
 ]
 
 __version__ = "0.1.0"

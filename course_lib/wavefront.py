@@ -1,22 +1,34 @@
 """The wave-front planner of the course notes (section 4.2) and a dense path re-check.
 
-The C-space grid is labelled from the goal outwards: obstacle cells ``1``, the goal cell
-``2``, and every free cell the wave reaches ``2 +`` its number of Moore (8-neighbour) steps
-to the goal; free cells the wave never reaches keep ``0``. A path then runs from the start
-cell down the labels, one Moore step and exactly one value at a time, so no grid path has
-fewer steps.
+The planner works on any boolean occupancy grid, of any number of dimensions: the two-link
+arm's C-space is a 2-D grid, a three-joint arm's a 3-D one. The grid is labelled from the
+goal outwards: obstacle cells ``1``, the goal cell ``2``, and every free cell the wave
+reaches ``2 +`` its number of Moore steps to the goal (all ``3**ndim - 1`` neighbours: 8 in
+2-D, 26 in 3-D); free cells the wave never reaches keep ``0``. A path then runs from the
+start cell down the labels, one Moore step and exactly one value at a time, so no grid path
+has fewer steps.
 
 The labelling is a breadth-first search done one wave ring at a time: the whole ring is
-expanded with a few array operations over a prebuilt ``(N*N, 8)`` neighbour table of the
-flattened grid, so there is one Python iteration per ring, never one per cell.
+expanded with a few array operations over a prebuilt ``(cells, 3**ndim - 1)`` neighbour
+table of the flattened grid, so there is one Python iteration per ring, never one per cell.
 
-Both joints are periodic, so the grid is really a torus; ``wrap=True`` joins its opposite
-edges (a step from ``359`` deg to ``0`` deg is one step). ``corner_cutting=False`` forbids a
-diagonal step between two occupied orthogonal neighbours, in the labelling and in the path.
+``wrap=True`` joins the grid's opposite edges along every axis (joint angles are periodic,
+so the C-space is a torus: a step from ``359`` deg to ``0`` deg is one step).
+``corner_cutting=False`` forbids a diagonal step when every other corner of the unit box it
+crosses is occupied (in 2-D: the two orthogonal neighbours it squeezes between), in the
+labelling and in the path. The rule is the same seen from either end of the step, so the
+moves stay undirected.
+
+:func:`wave_labels` and :func:`wave_path` are the grid-level functions (cells as index
+tuples); :func:`wavefront` and :func:`wavefront_path` are thin wrappers that take a
+:class:`~course_lib.cspace.CSpace` and configurations in radians.
 """
 
 from __future__ import annotations
 
+import itertools
+import math
+import operator
 from functools import lru_cache
 
 import numpy as np
@@ -28,14 +40,21 @@ from .geometry import Workspace
 from .kinematics import Arm
 from .result import PlanResult
 
-__all__ = ["wavefront", "wavefront_path", "check_path", "MOORE_STEPS"]
+__all__ = [
+    "wave_labels",
+    "wave_path",
+    "wavefront",
+    "wavefront_path",
+    "first_collision",
+    "MOORE_STEPS",
+    "moore_steps",
+]
 
 TWO_PI = 2.0 * np.pi
 
 #: The eight Moore steps ``(di, dj)`` in ``(alpha, beta)`` index space, in compass order
-#: (each 45 deg clockwise from the one before when ``alpha`` is drawn along x), so the turn
-#: between steps ``k`` and ``m`` is ``min(|k - m|, 8 - |k - m|) * 45`` deg. The diagonal
-#: steps are the odd ``k``; their orthogonal parts are steps ``k - 1`` and ``k + 1`` (mod 8).
+#: (each 45 deg clockwise from the one before when ``alpha`` is drawn along x). In 2-D the
+#: wave and the path use the steps in this order (it breaks the last ties of the path).
 MOORE_STEPS: tuple[tuple[int, int], ...] = (
     (0, 1),
     (1, 1),
@@ -47,108 +66,160 @@ MOORE_STEPS: tuple[tuple[int, int], ...] = (
     (-1, 1),
 )
 
-# check_path refuses to test more configurations than this (memory is bounded by chunking,
-# but a tiny max_step_deg on a long path would otherwise just run for a very long time).
+# first_collision refuses to test more configurations than this (memory is bounded by
+# chunking, but a tiny max_step_deg on a long path would otherwise run for a very long time).
 _MAX_CHECKS = 50_000_000
 _CHUNK_POINTS = 1 << 16
-# neighbour tables of grids up to this size are cached (33 MiB each at the limit)
-_CACHE_MAX_N = 720
+# neighbour tables up to this size are cached (0.5 deg in 2-D: 33 MiB)
+_CACHE_MAX_BYTES = 40 * 2**20
 
 
-def _neighbour_table(n: int, wrap: bool) -> NDArray[np.intp]:
-    """``table[p, k]``: flat index of cell ``p``'s neighbour along ``MOORE_STEPS[k]``.
+def moore_steps(ndim: int) -> tuple[tuple[int, ...], ...]:
+    """The ``3**ndim - 1`` Moore steps of an ``ndim``-dimensional grid, in the planner's order.
 
-    Off-grid neighbours (only when ``wrap`` is False) are the sentinel ``n * n``, one past
-    the last cell; callers pad their per-cell arrays with one blocked entry for it. The
-    table depends only on ``(n, wrap)``; grids up to 720 x 720 (0.5 deg) keep theirs in a
-    small cache (8 bytes per entry: 8 MiB at 1 deg), larger ones rebuild it per call.
+    In 2-D they are :data:`MOORE_STEPS` (compass order); otherwise every offset in
+    ``{-1, 0, 1}**ndim`` except zero, in lexicographic order.
+
+    Examples
+    --------
+    >>> moore_steps(1)
+    ((-1,), (1,))
+    >>> len(moore_steps(3))
+    26
     """
-    if n <= _CACHE_MAX_N:
-        return _cached_table(n, wrap)
-    return _build_table(n, wrap)
+    if ndim == 2:
+        return MOORE_STEPS
+    return tuple(d for d in itertools.product((-1, 0, 1), repeat=ndim) if any(d))
+
+
+def _frozen(a: NDArray) -> NDArray:
+    """A read-only copy of ``a`` over immutable memory: its WRITEABLE flag cannot be set again."""
+    out = np.frombuffer(a.tobytes(), dtype=a.dtype).reshape(a.shape)
+    return out
+
+
+def _neighbour_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
+    """``table[p, k]``: flat index of cell ``p``'s neighbour along ``moore_steps(ndim)[k]``.
+
+    Off-grid neighbours (only when ``wrap`` is False) are the sentinel ``size``, one past
+    the last cell; callers pad their per-cell arrays with one blocked entry for it. Small
+    tables (up to 40 MiB) are cached, read-only for good; larger ones are built per call.
+    """
+    shape = tuple(int(s) for s in shape)
+    nbytes = math.prod(shape) * (3 ** len(shape) - 1) * np.dtype(np.intp).itemsize
+    if nbytes <= _CACHE_MAX_BYTES:
+        return _cached_table(shape, bool(wrap))
+    return _build_table(shape, bool(wrap))
 
 
 @lru_cache(maxsize=4)
-def _cached_table(n: int, wrap: bool) -> NDArray[np.intp]:
-    return _build_table(n, wrap)
+def _cached_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
+    return _frozen(_build_table(shape, wrap))
 
 
-def _build_table(n: int, wrap: bool) -> NDArray[np.intp]:
-    # Interior cells: one broadcast add of the flat offsets. Then only the cells on the
-    # grid's border are recomputed, wrapped round the torus or pointed at the sentinel.
-    offsets = np.array([di * n + dj for di, dj in MOORE_STEPS], dtype=np.intp)
-    table = np.arange(n * n, dtype=np.intp)[:, None] + offsets
-    edge = np.arange(n, dtype=np.intp)
-    bi = np.concatenate([np.zeros(n, np.intp), np.full(n, n - 1), edge, edge])
-    bj = np.concatenate([edge, edge, np.zeros(n, np.intp), np.full(n, n - 1)])
-    for k, (di, dj) in enumerate(MOORE_STEPS):
-        ii = bi + di
-        jj = bj + dj
-        if wrap:
-            table[bi * n + bj, k] = (ii % n) * n + jj % n
-        else:
-            inside = (ii >= 0) & (ii < n) & (jj >= 0) & (jj < n)
-            table[bi * n + bj, k] = np.where(inside, ii * n + jj, n * n)
-    table.flags.writeable = False
+def _build_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
+    # One column per step: the neighbour's flat index is a broadcast sum over the axes of
+    # (shifted coordinate) * stride, with one 1-D array per axis.
+    size = math.prod(shape)
+    strides = [math.prod(shape[a + 1 :]) for a in range(len(shape))]
+    steps = moore_steps(len(shape))
+    table = np.empty((size, len(steps)), dtype=np.intp)
+    for k, step in enumerate(steps):
+        flat: NDArray[np.intp] | int = 0
+        inside: NDArray[np.bool_] | bool = True
+        for a, (s, d) in enumerate(zip(shape, step)):
+            view = [1] * len(shape)
+            view[a] = s
+            c = np.arange(s, dtype=np.intp) + d
+            if wrap:
+                c %= s
+            else:
+                inside = inside & ((c >= 0) & (c < s)).reshape(view)
+            flat = flat + (c * strides[a]).reshape(view)
+        col = np.broadcast_to(flat, shape)
+        if not wrap:
+            col = np.where(inside, col, size)
+        table[:, k] = col.ravel()
     return table
 
 
-def _graph(cspace: CSpace, wrap: bool, corner_cutting: bool) -> NDArray[np.intp]:
+def _corner_masks(ndim: int) -> list[tuple[int, list[int]]]:
+    """For each diagonal step ``k``: the step indices of the other corners of its unit box."""
+    steps = moore_steps(ndim)
+    index = {s: k for k, s in enumerate(steps)}
+    masks = []
+    for k, step in enumerate(steps):
+        axes = [a for a, d in enumerate(step) if d]
+        if len(axes) < 2:
+            continue
+        corners = []
+        for r in range(1, len(axes)):
+            for sub in itertools.combinations(axes, r):
+                corners.append(index[tuple(step[a] if a in sub else 0 for a in range(ndim))])
+        masks.append((k, corners))
+    return masks
+
+
+def _graph(occupied: NDArray[np.bool_], wrap: bool, corner_cutting: bool) -> NDArray[np.intp]:
     """The neighbour table of the allowed moves (a blocked diagonal becomes the sentinel).
 
-    Without corner cutting, diagonal ``k`` from a cell is removed when both orthogonal
-    neighbours ``k - 1`` and ``k + 1`` are occupied. The rule is symmetric (the reverse
-    diagonal has the same two orthogonal cells), so the graph stays undirected. Only the
-    rows of free cells are ever read (the wave and the walk stand on free cells only), so
-    only those are masked.
+    Only the rows of free cells are ever read (the wave and the walk stand on free cells
+    only), so only those are masked.
     """
-    n = cspace.n
-    table = _neighbour_table(n, bool(wrap))
-    if corner_cutting:
+    table = _neighbour_table(occupied.shape, wrap)
+    if corner_cutting or occupied.ndim < 2:
         return table
-    occ_pad = np.append(cspace.occupied.ravel(), True)
+    size = occupied.size
+    occ_pad = np.append(occupied.ravel(), True)
     free = np.flatnonzero(~occ_pad[:-1])
-    blocked = occ_pad[table[free]]  # (F, 8): which neighbours of each free cell are occupied
+    rows = table[free]  # (F, M): a private copy of the free cells' rows
+    blocked = occ_pad[rows]
+    for k, corners in _corner_masks(occupied.ndim):
+        cut = np.logical_and.reduce(blocked[:, corners], axis=1)
+        rows[cut, k] = size
     table = table.copy()
-    for k in (1, 3, 5, 7):
-        cut = free[blocked[:, k - 1] & blocked[:, (k + 1) % 8]]
-        table[cut, k] = n * n
+    table[free] = rows
     return table
 
 
-def _config(name: str, q: ArrayLike) -> NDArray[np.float64]:
+def _flag(name: str, value: object) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def _occupancy(occupied: ArrayLike) -> NDArray[np.bool_]:
+    occ = np.asarray(occupied)
+    if occ.dtype != bool:
+        raise TypeError(f"occupied must be a boolean array, got dtype {occ.dtype}")
+    if occ.ndim < 1 or occ.size == 0:
+        raise ValueError(f"occupied must be a non-empty grid, got shape {occ.shape}")
+    return occ
+
+
+def _cell(name: str, cell: object, shape: tuple[int, ...]) -> tuple[int, ...]:
+    """``cell`` as a tuple of in-range indices into a grid of ``shape``."""
     try:
-        q = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a configuration (alpha, beta), got {q!r}") from None
-    if q.shape != (2,) or not np.all(np.isfinite(q)):
+        items = tuple(cell)  # type: ignore[arg-type]
+    except TypeError:
+        raise TypeError(
+            f"{name} must be a tuple of {len(shape)} cell indices, got {cell!r}"
+        ) from None
+    if len(items) != len(shape):
         raise ValueError(
-            f"{name} must be one finite configuration (alpha, beta) in radians, "
-            f"shape (2,); got {q!r}"
+            f"{name} must have {len(shape)} indices for a grid of shape {shape}, got {cell!r}"
         )
-    return q
+    out = []
+    for k in items:
+        if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, np.integer)):
+            raise TypeError(f"{name} must hold integer cell indices, got {cell!r}")
+        out.append(operator.index(k))
+    if any(not 0 <= k < s for k, s in zip(out, shape)):
+        raise ValueError(f"{name} {tuple(out)} is outside the grid of shape {shape}")
+    return tuple(out)
 
 
-def _free_cell(cspace: CSpace, name: str, q: NDArray[np.float64]) -> int:
-    """Flat index of the cell of ``q``; ``ValueError`` naming the angles if it is occupied."""
-    i, j = (int(k) for k in cspace.cell_of(q))
-    if cspace.occupied[i, j]:
-        a_deg, b_deg = np.degrees(q)
-        raise ValueError(
-            f"{name} (alpha, beta) = ({a_deg:.4g} deg, {b_deg:.4g} deg) is in collision: its "
-            f"nearest sample, cell ({i}, {j}) at ({np.degrees(cspace.alphas[i]):.4g} deg, "
-            f"{np.degrees(cspace.betas[j]):.4g} deg), is occupied; the wave-front needs a "
-            f"free {name}"
-        )
-    return i * cspace.n + j
-
-
-def _check_cspace(cspace: CSpace) -> None:
-    if not isinstance(cspace, CSpace):
-        raise ValueError(f"cspace must be a CSpace, got {type(cspace).__name__}")
-
-
-def _labels(cspace: CSpace, goal_cell: int, table: NDArray[np.intp]) -> NDArray[np.int_]:
+def _ring_labels(occ: NDArray[np.bool_], goal: int, table: NDArray[np.intp]) -> NDArray[np.int_]:
     """Wave labels over the flattened grid plus one trailing blocked sentinel entry.
 
     One iteration per wave ring. ``seen`` is 0 for a free cell not yet reached and non-zero
@@ -156,17 +227,17 @@ def _labels(cspace: CSpace, goal_cell: int, table: NDArray[np.intp]) -> NDArray[
     still 0 each write their own position into ``seen`` and a cell keeps exactly the copy
     whose write survived, which removes duplicates without sorting.
     """
-    nn = cspace.n * cspace.n
-    occ = cspace.occupied.ravel()
-    dtype = np.int32 if 8 * nn < np.iinfo(np.int32).max else np.int64
-    seen = np.zeros(nn + 1, dtype=dtype)
-    seen[:nn][occ] = -1
-    seen[nn] = -1  # the off-grid sentinel is never entered
-    seen[goal_cell] = -1
+    size = occ.size
+    flat_occ = occ.ravel()
+    dtype = np.int32 if table.shape[1] * size < np.iinfo(np.int32).max else np.int64
+    seen = np.zeros(size + 1, dtype=dtype)
+    seen[:size][flat_occ] = -1
+    seen[size] = -1  # the off-grid sentinel is never entered
+    seen[goal] = -1
     stamps = np.arange(1, 1025, dtype=dtype)
-    frontier = np.array([goal_cell], dtype=np.intp)
+    frontier = np.array([goal], dtype=np.intp)
     rings = []
-    for _ in range(nn):  # at most N*N rings: each one reaches at least one new cell
+    for _ in range(size):  # at most one ring per cell: each one reaches a new cell
         cand = table.take(frontier, axis=0).ravel()
         cand = cand[seen.take(cand) == 0]
         k = cand.size
@@ -179,20 +250,248 @@ def _labels(cspace: CSpace, goal_cell: int, table: NDArray[np.intp]) -> NDArray[
         frontier = cand[seen.take(cand) == stamp]
         rings.append(frontier)
 
-    lab = np.zeros(nn + 1, dtype=np.int_)
-    lab[:nn][occ] = 1
-    lab[nn] = 1
-    lab[goal_cell] = 2
+    lab = np.zeros(size + 1, dtype=np.int_)
+    lab[:size][flat_occ] = 1
+    lab[size] = 1
+    lab[goal] = 2
     if rings:
         sizes = [r.size for r in rings]
         lab[np.concatenate(rings)] = np.repeat(np.arange(3, 3 + len(rings)), sizes)
     return lab
 
 
+def wave_labels(
+    occupied: ArrayLike,
+    goal: tuple[int, ...],
+    *,
+    wrap: bool = False,
+    corner_cutting: bool = True,
+) -> NDArray[np.int_]:
+    """Label every cell of a boolean grid with its wave-front value from ``goal``.
+
+    Parameters
+    ----------
+    occupied : array_like of bool, any shape
+        True for obstacle cells; read, never written.
+    goal : tuple of int
+        The goal cell, one index per axis of ``occupied``.
+    wrap : bool, keyword-only
+        Join the grid's opposite edges along every axis (a torus). Default False.
+    corner_cutting : bool, keyword-only
+        When False, no diagonal step whose unit box has every other corner occupied (in 2-D:
+        no squeezing between two occupied orthogonal neighbours). Default True.
+
+    Returns
+    -------
+    ndarray of int, the shape of ``occupied``
+        ``1`` for obstacle cells, ``0`` for free cells the wave never reached, ``2`` for the
+        goal cell and ``2 + k`` for a free cell ``k`` Moore steps from the goal.
+
+    Raises
+    ------
+    TypeError
+        If ``occupied`` is not boolean, ``goal`` not a tuple of integers, or a flag not a
+        bool.
+    ValueError
+        If ``goal`` is outside the grid or occupied.
+
+    Examples
+    --------
+    >>> occ = np.zeros((3, 4), dtype=bool)
+    >>> occ[:2, 1] = True
+    >>> wave_labels(occ, (0, 0))
+    array([[2, 1, 6, 6],
+           [3, 1, 5, 6],
+           [4, 4, 5, 6]])
+    >>> wave_labels(occ, (0, 0), wrap=True)[0]
+    array([2, 1, 4, 3])
+    >>> wave_labels(np.zeros((3, 3, 3), dtype=bool), (0, 0, 0))[2]
+    array([[4, 4, 4],
+           [4, 4, 4],
+           [4, 4, 4]])
+    """
+    occ = _occupancy(occupied)
+    wrap = _flag("wrap", wrap)
+    corner_cutting = _flag("corner_cutting", corner_cutting)
+    g = _cell("goal", goal, occ.shape)
+    if occ[g]:
+        raise ValueError(f"goal cell {g} is occupied; the wave-front needs a free goal")
+    table = _graph(occ, wrap, corner_cutting)
+    return _ring_labels(occ, int(np.ravel_multi_index(g, occ.shape)), table)[:-1].reshape(occ.shape)
+
+
+def _labels_grid(labels: ArrayLike) -> NDArray[np.integer]:
+    lab = np.asarray(labels)
+    if not np.issubdtype(lab.dtype, np.integer) or lab.dtype == bool:
+        raise TypeError(f"labels must be an integer wave grid, got dtype {lab.dtype}")
+    if lab.ndim < 1 or lab.size == 0:
+        raise ValueError(f"labels must be a non-empty grid, got shape {lab.shape}")
+    return lab
+
+
+def _short_way(d: int, n: int) -> int:
+    return (d + n // 2) % n - n // 2
+
+
+def _walk(
+    lab: NDArray[np.integer],
+    start: int,
+    goal: int,
+    table: NDArray[np.intp],
+    wrap: bool,
+) -> list[int]:
+    """Flat cells from ``start`` down the labels to ``goal``, the straightest way.
+
+    Among the neighbours exactly one label lower the walk prefers, in turn: a step that
+    takes no coordinate further from the goal cell (no overshoot), the smallest turn from
+    the previous step (none first), the step pointing most nearly at the goal cell, and the
+    first in :func:`moore_steps`.
+    """
+    shape = lab.shape
+    steps = moore_steps(lab.ndim)
+    norm2 = [sum(d * d for d in s) for s in steps]
+    flat = np.append(lab.ravel(), 1)
+    goal_idx = np.unravel_index(goal, shape)
+    cells = [start]
+    cur = start
+    prev: int | None = None
+    value = int(flat[start])
+    for v in range(value - 1, 1, -1):  # the label drops by one per step: value - 2 steps
+        row = table[cur]
+        ok = np.flatnonzero(flat[row] == v).tolist()
+        if not ok:
+            raise ValueError(
+                f"labels are not a wave-front for these settings: cell "
+                f"{tuple(int(c) for c in np.unravel_index(cur, shape))} is labelled {v + 1} "
+                f"but no neighbour it may step to is labelled {v} (were they computed with "
+                f"other wrap or corner_cutting settings, or edited?)"
+            )
+        here = np.unravel_index(cur, shape)
+        to_goal = [int(g) - int(c) for g, c in zip(goal_idx, here)]
+        if wrap:  # the goal's direction the short way round the torus
+            to_goal = [_short_way(d, n) for d, n in zip(to_goal, shape)]
+
+        def key(k: int, to_goal: list[int] = to_goal, prev: int | None = prev) -> tuple:
+            s = steps[k]
+            away = any(abs(g - d) > abs(g) for g, d in zip(to_goal, s))
+            if prev is None:
+                turn = 0.0
+            else:  # minus the signed squared cosine of the turn: smaller is straighter
+                dot = sum(a * b for a, b in zip(s, steps[prev]))
+                turn = -dot * abs(dot) / (norm2[k] * norm2[prev])
+            cos = sum(a * b for a, b in zip(s, to_goal)) / math.sqrt(norm2[k])
+            return away, turn, -cos, k
+
+        prev = min(ok, key=key)
+        cur = int(row[prev])
+        cells.append(cur)
+    if cur != goal:  # a start labelled 2 that is not the goal cell
+        raise ValueError("labels are not a wave-front: more than one cell is labelled 2")
+    return cells
+
+
+def wave_path(
+    labels: ArrayLike,
+    start: tuple[int, ...],
+    *,
+    wrap: bool = False,
+    corner_cutting: bool = True,
+) -> NDArray[np.intp] | None:
+    """The straightest fewest-step path down a wave-front grid from ``start`` to its goal.
+
+    Each step goes to a Moore neighbour labelled exactly one lower (see :func:`_walk` for
+    the tie-break that keeps the path straight); the obstacles are the cells labelled 1 and
+    the goal the cell labelled 2.
+
+    Parameters
+    ----------
+    labels : array_like of int, any shape
+        A grid from :func:`wave_labels`.
+    start : tuple of int
+        The start cell, one index per axis.
+    wrap, corner_cutting : bool, keyword-only
+        The settings the labels were computed with.
+
+    Returns
+    -------
+    ndarray of int, shape (K, ndim), or None
+        The cells from ``start`` (first) to the goal (last), ``K - 1 == labels[start] - 2``
+        steps; ``None`` when the wave never reached ``start`` (its label is 0).
+
+    Raises
+    ------
+    TypeError
+        For non-integer labels, a start that is not a tuple of integers, or non-bool flags.
+    ValueError
+        If ``start`` is outside the grid or on an obstacle, or the labels are not a wave
+        (no cell labelled 2, or a cell with no neighbour one lower).
+
+    Examples
+    --------
+    >>> occ = np.zeros((3, 4), dtype=bool)
+    >>> occ[:2, 1] = True
+    >>> wave_path(wave_labels(occ, (0, 0)), (0, 3)).tolist()
+    [[0, 3], [1, 2], [2, 1], [1, 0], [0, 0]]
+    >>> wave_path(wave_labels(occ, (0, 0), wrap=True), (0, 3), wrap=True).tolist()
+    [[0, 3], [0, 0]]
+    """
+    lab = _labels_grid(labels)
+    wrap = _flag("wrap", wrap)
+    corner_cutting = _flag("corner_cutting", corner_cutting)
+    s = _cell("start", start, lab.shape)
+    value = int(lab[s])
+    if value == 1:
+        raise ValueError(f"start cell {s} is an obstacle (labelled 1)")
+    if value < 0:
+        raise ValueError(f"labels are not a wave-front: start cell {s} is labelled {value}")
+    if value == 0:
+        return None
+    goals = np.flatnonzero(lab.ravel() == 2)
+    if goals.size != 1:
+        raise ValueError(f"labels are not a wave-front: {goals.size} cells are labelled 2, not one")
+    table = _graph(lab == 1, wrap, corner_cutting)
+    cells = _walk(lab, int(np.ravel_multi_index(s, lab.shape)), int(goals[0]), table, wrap)
+    return np.stack(np.unravel_index(np.asarray(cells, dtype=np.intp), lab.shape), axis=1)
+
+
+def _config(name: str, q: ArrayLike) -> NDArray[np.float64]:
+    try:
+        q = np.asarray(q, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a configuration (alpha, beta), got {q!r}") from None
+    if q.shape != (2,) or not np.all(np.isfinite(q)):
+        raise ValueError(
+            f"{name} must be one finite configuration (alpha, beta) in radians, "
+            f"shape (2,); got {q!r}"
+        )
+    return q
+
+
+def _free_cell(cspace: CSpace, name: str, q: NDArray[np.float64]) -> tuple[int, int]:
+    """The cell of ``q``; ``ValueError`` naming the angles if it is occupied."""
+    i, j = (int(k) for k in cspace.cell_of(q))
+    if cspace.occupied[i, j]:
+        a_deg, b_deg = np.degrees(q)
+        raise ValueError(
+            f"{name} (alpha, beta) = ({a_deg:.4g} deg, {b_deg:.4g} deg) is in collision: its "
+            f"nearest sample, cell ({i}, {j}) at ({np.degrees(cspace.alphas[i]):.4g} deg, "
+            f"{np.degrees(cspace.betas[j]):.4g} deg), is occupied; the wave-front needs a "
+            f"free {name}"
+        )
+    return i, j
+
+
+def _check_cspace(cspace: object) -> None:
+    if not isinstance(cspace, CSpace):
+        raise TypeError(f"cspace must be a CSpace, got {type(cspace).__name__}")
+
+
 def wavefront(
-    cspace: CSpace, goal: ArrayLike, wrap: bool = False, *, corner_cutting: bool = True
+    cspace: CSpace, goal: ArrayLike, *, wrap: bool = False, corner_cutting: bool = True
 ) -> NDArray[np.int_]:
     """Label every C-space cell with its wave-front value (course notes, section 4.2).
+
+    :func:`wave_labels` on ``cspace.occupied`` from the goal configuration's cell.
 
     Parameters
     ----------
@@ -201,7 +500,7 @@ def wavefront(
     goal : array_like, shape (2,)
         Goal configuration ``(alpha, beta)`` in radians; the wave starts at its nearest
         sample (:meth:`CSpace.cell_of`, angles taken modulo 2*pi).
-    wrap : bool
+    wrap : bool, keyword-only
         Join the grid's opposite edges (joint angles are periodic: the C-space is a torus).
         Default False: the grid's edges at 0 and 360 deg are walls.
     corner_cutting : bool, keyword-only
@@ -217,6 +516,8 @@ def wavefront(
 
     Raises
     ------
+    TypeError
+        If ``cspace`` is not a CSpace or a flag is not a bool.
     ValueError
         If the goal's cell is occupied (the message gives the angles in degrees).
 
@@ -236,65 +537,40 @@ def wavefront(
     """
     _check_cspace(cspace)
     goal_cell = _free_cell(cspace, "goal", _config("goal", goal))
-    table = _graph(cspace, wrap, corner_cutting)
-    return _labels(cspace, goal_cell, table)[:-1].reshape(cspace.n, cspace.n)
+    return wave_labels(cspace.occupied, goal_cell, wrap=wrap, corner_cutting=corner_cutting)
 
 
-def _step_choice(cands: list[int], prev: int | None, to_goal: tuple[int, int]) -> int:
-    """The straightest of the allowed steps ``cands`` (indices into ``MOORE_STEPS``).
-
-    ``to_goal`` is the offset ``(di, dj)`` from the current cell to the goal cell. Order:
-    steps that move away from the goal in neither joint (``|di|`` and ``|dj|`` do not grow)
-    first; then the smallest turn from the previous step (no turn first); then the step
-    pointing most nearly at the goal cell; then the lowest index.
-    """
-    gi, gj = to_goal
-
-    def key(k: int) -> tuple[bool, int, float, int]:
-        di, dj = MOORE_STEPS[k]
-        away = abs(gi - di) > abs(gi) or abs(gj - dj) > abs(gj)
-        turn = 0 if prev is None else min((k - prev) % 8, (prev - k) % 8)
-        # cosine of the angle between the step and the direction to the goal, times |to_goal|
-        cos = (di * gi + dj * gj) / np.hypot(di, dj)
-        return away, turn, -cos, k
-
-    return min(cands, key=key)
-
-
-def _given_labels(cspace: CSpace, goal_cell: int, labels: ArrayLike) -> NDArray[np.int_]:
-    """Flattened ``labels`` plus the blocked sentinel, after checking they fit the grid."""
-    lab = np.asarray(labels)
+def _given_labels(cspace: CSpace, goal: tuple[int, int], labels: ArrayLike) -> NDArray[np.int_]:
+    """``labels`` as an array, after checking they fit the grid and the goal."""
+    lab = _labels_grid(labels)
     n = cspace.n
-    if lab.shape != (n, n) or not np.issubdtype(lab.dtype, np.integer):
-        raise ValueError(
-            f"labels must be an integer ({n}, {n}) wave grid, got {lab.dtype} {lab.shape}"
-        )
-    flat = lab.ravel()
-    if flat[goal_cell] != 2 or np.count_nonzero(flat == 2) != 1:
+    if lab.shape != (n, n):
+        raise ValueError(f"labels must be a ({n}, {n}) wave grid, got shape {lab.shape}")
+    if lab[goal] != 2 or np.count_nonzero(lab == 2) != 1:
         raise ValueError("labels were computed for another goal: the goal's cell is not the only 2")
-    if not np.array_equal(flat == 1, cspace.occupied.ravel()):
+    if not np.array_equal(lab == 1, cspace.occupied):
         raise ValueError("labels were computed for another C-space: their 1s are not its obstacles")
-    return np.concatenate([flat, [1]])
+    return lab
 
 
 def wavefront_path(
     cspace: CSpace,
     start: ArrayLike,
     goal: ArrayLike,
+    *,
     wrap: bool = False,
     corner_cutting: bool = True,
-    *,
     labels: ArrayLike | None = None,
 ) -> PlanResult:
     """Plan from ``start`` to ``goal`` by walking down the wave-front labels.
 
-    Each step goes to a Moore neighbour whose label is exactly one lower, so the path has the
-    fewest possible grid steps. Among several such neighbours the walk keeps the joint-space
-    path straight, preferring in turn: a step that takes neither joint further from the
-    goal cell (no overshoot), the same direction as the previous step or else the smallest
-    turn, the step pointing most nearly at the goal cell, and the first in
-    :data:`MOORE_STEPS`. The result is deterministic; in free space the path is one straight
-    run and one diagonal run.
+    :func:`wave_path` between the two configurations' cells. Each step goes to a Moore
+    neighbour whose label is exactly one lower, so the path has the fewest possible grid
+    steps. Among several such neighbours the walk keeps the joint-space path straight,
+    preferring in turn: a step that takes neither joint further from the goal cell (no
+    overshoot), the same direction as the previous step or else the smallest turn, the step
+    pointing most nearly at the goal cell, and the first in :data:`MOORE_STEPS`. The result
+    is deterministic; in free space the path is one straight run and one diagonal run.
 
     Parameters
     ----------
@@ -302,15 +578,15 @@ def wavefront_path(
         The sampled C-space; read, never written.
     start, goal : array_like, shape (2,)
         Configurations ``(alpha, beta)`` in radians, each mapped to its nearest sample.
-    wrap : bool
+    wrap : bool, keyword-only
         Join the grid's opposite edges (the torus), for both the labels and the path.
-    corner_cutting : bool
+    corner_cutting : bool, keyword-only
         When False, no diagonal step between two occupied orthogonal neighbours, in the
         labelling (:func:`wavefront` with the same setting) as in the walk.
     labels : array_like of int, shape (N, N), keyword-only
-        The grid ``wavefront(cspace, goal, wrap, corner_cutting=corner_cutting)`` already
-        computed for this goal, to plan from many starts without labelling again (an
-        addition to the course's API). Checked against the goal cell and the obstacles.
+        The grid ``wavefront(cspace, goal, wrap=..., corner_cutting=...)`` already computed
+        for this goal with the same settings, to plan from many starts without labelling
+        again. Checked against the goal cell and the obstacles, and along the walk.
 
     Returns
     -------
@@ -327,8 +603,8 @@ def wavefront_path(
     Raises
     ------
     ValueError
-        If the start's or the goal's cell is occupied, or ``labels`` do not belong to this
-        C-space and goal.
+        If the start's or the goal's cell is occupied, or ``labels`` are not a wave of this
+        C-space and goal with these settings.
 
     Examples
     --------
@@ -349,47 +625,28 @@ def wavefront_path(
     _check_cspace(cspace)
     start_q = _config("start", start)
     goal_q = _config("goal", goal)
-    n = cspace.n
+    wrap = _flag("wrap", wrap)
+    corner_cutting = _flag("corner_cutting", corner_cutting)
     start_cell = _free_cell(cspace, "start", start_q)
     goal_cell = _free_cell(cspace, "goal", goal_q)
-    table = _graph(cspace, wrap, corner_cutting)
     if labels is None:
-        lab = _labels(cspace, goal_cell, table)
+        lab = wave_labels(cspace.occupied, goal_cell, wrap=wrap, corner_cutting=corner_cutting)
     else:
         lab = _given_labels(cspace, goal_cell, labels)
-
-    value = int(lab[start_cell])
-    if value == 0:
-        cells = [start_cell]
+    cells = wave_path(lab, start_cell, wrap=wrap, corner_cutting=corner_cutting)
+    if cells is None:
+        cells = np.array([start_cell], dtype=np.intp)
         status = "unreachable"
     else:
-        gi, gj = divmod(goal_cell, n)
-        cells = [start_cell]
-        cur = start_cell
-        prev: int | None = None
-        # the label drops by exactly one per step, so this runs value - 2 <= N*N times
-        for v in range(value - 1, 1, -1):
-            row = table[cur]
-            ok = np.flatnonzero(lab[row] == v).tolist()
-            ci, cj = divmod(cur, n)
-            di, dj = gi - ci, gj - cj
-            if wrap:  # the goal's direction the short way round the torus
-                di = (di + n // 2) % n - n // 2
-                dj = (dj + n // 2) % n - n // 2
-            prev = _step_choice(ok, prev, (di, dj))
-            cur = int(row[prev])
-            cells.append(cur)
         status = "reached"
-
-    i, j = np.divmod(np.asarray(cells, dtype=np.intp), n)
-    path = cspace.q_of(i, j).astype(float)
+    path = cspace.q_of(cells[:, 0], cells[:, 1]).astype(float)
     return PlanResult(status, path, len(cells) - 1)
 
 
-def check_path(
-    arm: Arm, workspace: Workspace, path: ArrayLike, max_step_deg: float = 0.25
+def first_collision(
+    arm: Arm, workspace: Workspace, path: ArrayLike, *, max_step_deg: float = 0.25
 ) -> int | None:
-    """Re-check a path densely between its samples with the exact collision test.
+    """The first segment of a path that collides, re-checked densely with the exact test.
 
     Each segment ``path[k] -> path[k + 1]`` is interpolated linearly in joint space, in
     enough equal sub-steps that no joint moves more than ``max_step_deg`` between two checks;
@@ -405,7 +662,7 @@ def check_path(
     path : array_like, shape (M, 2)
         Configurations ``(alpha, beta)`` in radians, ``M >= 1``. A one-point path is the
         zero-length segment from ``path[0]`` to itself.
-    max_step_deg : float
+    max_step_deg : float, keyword-only
         The largest joint motion between two checks, degrees; positive. Default 0.25.
 
     Returns
@@ -418,7 +675,8 @@ def check_path(
     ------
     ValueError
         For a path that is not a finite ``(M, 2)`` array with ``M >= 1``, a non-positive
-        ``max_step_deg``, or a check so dense it would test more than 50 million points.
+        ``max_step_deg``, or a check so dense it would test more than 50 million
+        configurations (it is refused, never cut short: the answer is always sound).
 
     Examples
     --------
@@ -428,20 +686,20 @@ def check_path(
     >>> path = np.radians([[60, 0], [90, 0], [120, 0]])  # the stretched arm sweeps left
     >>> bool(collides(arm, ws, path[:, 0], path[:, 1]).any())  # every sample is free
     False
-    >>> check_path(arm, ws, path[:2]) is None
+    >>> first_collision(arm, ws, path[:2]) is None
     True
-    >>> check_path(arm, ws, path)  # but between 90 and 120 deg link 2 crosses the disc
+    >>> first_collision(arm, ws, path)  # but between 90 and 120 deg link 2 crosses the disc
     1
     """
     if not isinstance(arm, Arm):
-        raise ValueError(f"arm must be an Arm, got {arm!r}")
+        raise TypeError(f"arm must be an Arm, got {arm!r}")
     if not isinstance(workspace, Workspace):
-        raise ValueError(f"workspace must be a Workspace, got {workspace!r}")
+        raise TypeError(f"workspace must be a Workspace, got {workspace!r}")
     step = number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
     try:
         p = np.array(path, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError("path must be an array of configurations, shape (M, 2)") from None
+        raise TypeError("path must be an array of configurations, shape (M, 2)") from None
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 1:
         raise ValueError(f"path must have shape (M, 2) with M >= 1, got {p.shape}")
     if not np.all(np.isfinite(p)):
@@ -454,15 +712,19 @@ def check_path(
     # the short way round for any joint that changes by more than half a turn
     long_way = np.abs(delta) > np.pi
     delta = np.where(long_way, (delta + np.pi) % TWO_PI - np.pi, delta)
-    steps = np.ceil(np.max(np.abs(delta), axis=1) / np.radians(step)).astype(np.int64)
-    steps = np.maximum(steps, 1)
-    counts = steps + 1  # both endpoints of every segment
-    total = int(counts.sum())
-    if total > _MAX_CHECKS:
+    # Count in floats first: a tiny step makes the count too large for any integer type
+    # (it used to wrap round to a small number and pass a colliding path).
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        counts_f = np.ceil(np.max(np.abs(delta), axis=1) / np.radians(step))
+    counts_f = np.where(np.isnan(counts_f), 0.0, counts_f)  # a zero-length segment
+    total_f = float(np.sum(np.maximum(counts_f, 1.0) + 1.0))
+    if not total_f <= _MAX_CHECKS:
         raise ValueError(
-            f"max_step_deg={step:g} would test {total:,} configurations on this path "
+            f"max_step_deg={step:g} would test {total_f:,.3g} configurations on this path "
             f"(the limit is {_MAX_CHECKS:,}); use a larger max_step_deg"
         )
+    steps = np.maximum(counts_f.astype(np.int64), 1)
+    counts = steps + 1  # both endpoints of every segment
     ends = np.cumsum(counts)
     seg_lo = 0
     while seg_lo < len(steps):

@@ -1,7 +1,7 @@
 """Wave-front labels, wave-front paths and the dense path re-check.
 
 The labels are compared with a slow, obviously-correct deque BFS written here; the paths
-and ``check_path`` are checked through properties and hand-made cases, never against
+and ``first_collision`` are checked through properties and hand-made cases, never against
 numbers produced by the code under test.
 """
 
@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from course_lib import Arm, Circle, CSpace, Rectangle, Workspace, build_cspace
 from course_lib.cspace import collides
-from course_lib.wavefront import check_path, wavefront, wavefront_path
+from course_lib.wavefront import first_collision, wavefront, wavefront_path
 
 MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
 
@@ -233,7 +233,7 @@ def test_goal_or_start_in_collision_raises():
         wavefront_path(cs, cs.q_of(4, 4), cs.q_of(0, 0))
     with pytest.raises(ValueError, match="shape"):
         wavefront(cs, [0.0, 0.0, 0.0])
-    with pytest.raises(ValueError):
+    with pytest.raises(TypeError, match="cspace must be a CSpace"):
         wavefront(occ, [0.0, 0.0])
 
 
@@ -253,7 +253,7 @@ def test_real_cspace_matches_the_reference():
         assert_valid_path(cs, ref, res, start, goal, wrap, True)
 
 
-# ---------------------------------------------------------------- check_path
+# ---------------------------------------------------------------- first_collision
 
 ARM = Arm(35, 35, base=(50, 10))
 DISC = Workspace(obstacles=[Circle((40, 55), 8)])
@@ -263,55 +263,55 @@ def deg(*rows):
     return np.radians(np.array(rows, dtype=float))
 
 
-def test_check_path_finds_a_collision_through_an_obstacle():
+def test_first_collision_finds_a_collision_through_an_obstacle():
     # the stretched arm (beta = 0) swept from 60 to 120 deg passes over the disc
     assert collides(ARM, DISC, np.radians(100), 0.0)
-    assert check_path(ARM, DISC, deg([60, 0], [100, 0], [120, 0])) == 0
-    assert check_path(ARM, DISC, deg([60, 0], [80, 0], [100, 0], [120, 0])) == 1
-    assert check_path(ARM, DISC, deg([60, 0], [70, 0], [80, 0], [90, 0], [120, 0])) == 3
+    assert first_collision(ARM, DISC, deg([60, 0], [100, 0], [120, 0])) == 0
+    assert first_collision(ARM, DISC, deg([60, 0], [80, 0], [100, 0], [120, 0])) == 1
+    assert first_collision(ARM, DISC, deg([60, 0], [70, 0], [80, 0], [90, 0], [120, 0])) == 3
 
 
-def test_check_path_checks_both_endpoints():
+def test_first_collision_checks_both_endpoints():
     # a block whose lower edge the tip reaches only at the very end (alpha = 90 deg, y = 80)
     cap = Workspace(obstacles=[Rectangle(49, 51, 80 - 1e-4, 90)])
     assert collides(ARM, cap, np.radians(90), 0.0)
     assert not collides(ARM, cap, np.radians(90 - 0.1), 0.0)
-    assert check_path(ARM, cap, deg([60, 0], [75, 0], [90, 0])) == 1
-    assert check_path(ARM, cap, deg([90, 0], [60, 0])) == 0
-    assert check_path(ARM, cap, deg([90, 0])) == 0  # a one-point path
-    assert check_path(ARM, cap, deg([60, 0])) is None
+    assert first_collision(ARM, cap, deg([60, 0], [75, 0], [90, 0])) == 1
+    assert first_collision(ARM, cap, deg([90, 0], [60, 0])) == 0
+    assert first_collision(ARM, cap, deg([90, 0])) == 0  # a one-point path
+    assert first_collision(ARM, cap, deg([60, 0])) is None
 
 
-def test_check_path_passes_a_clearly_free_path():
+def test_first_collision_passes_a_clearly_free_path():
     path = deg([60, 0], [75, 10], [90, 0], [90, 40])
     # independently: every configuration on a much finer sampling is free
     t = np.linspace(0, 1, 2001)[:, None]
     for a, b in zip(path, path[1:]):
         q = a + t * (b - a)
         assert not collides(ARM, DISC, q[:, 0], q[:, 1]).any()
-    assert check_path(ARM, DISC, path) is None
-    assert check_path(ARM, DISC, path[:1]) is None
+    assert first_collision(ARM, DISC, path) is None
+    assert first_collision(ARM, DISC, path[:1]) is None
 
 
-def test_check_path_catches_a_thin_obstacle_between_free_samples():
+def test_first_collision_catches_a_thin_obstacle_between_free_samples():
     wall = Workspace(obstacles=[Rectangle(49.9, 50.1, 40, 60)])  # 0.2 units thick
     path = deg([60, 0], [80, 0], [100, 0])
     assert not collides(ARM, wall, path[:, 0], path[:, 1]).any()  # every sample is free
-    assert check_path(ARM, wall, path) == 1  # the arm is vertical (x = 50) at 90 deg
-    assert check_path(ARM, wall, path, max_step_deg=25) is None  # too coarse to see it
+    assert first_collision(ARM, wall, path) == 1  # the arm is vertical (x = 50) at 90 deg
+    assert first_collision(ARM, wall, path, max_step_deg=25) is None  # too coarse to see it
 
 
-def test_check_path_takes_the_short_way_round():
+def test_first_collision_takes_the_short_way_round():
     arm = Arm(20, 20, base=(50, 50))
     ws = Workspace(obstacles=[Rectangle(75, 76, 49, 51)])  # on the arm's line at alpha = 0
     short = deg([350, 0], [10, 0])
-    assert check_path(arm, ws, short) == 0
+    assert first_collision(arm, ws, short) == 0
     # the long way round (through 180 deg) is free: the wrap rule really changes the answer
-    assert check_path(arm, ws, deg([350, 0], [180, 0], [10, 0])) is None
-    assert check_path(arm, ws, deg([0, 350], [0, 10])) == 0
+    assert first_collision(arm, ws, deg([350, 0], [180, 0], [10, 0])) is None
+    assert first_collision(arm, ws, deg([0, 350], [0, 10])) == 0
 
 
-def test_check_path_matches_a_per_segment_loop():
+def test_first_collision_matches_a_per_segment_loop():
     rng = np.random.default_rng(3)
     step = 0.5
     for _ in range(20):
@@ -326,19 +326,19 @@ def test_check_path_matches_a_per_segment_loop():
             if collides(ARM, DISC, q[:, 0], q[:, 1]).any():
                 expected = k
                 break
-        assert check_path(ARM, DISC, path, max_step_deg=step) == expected
+        assert first_collision(ARM, DISC, path, max_step_deg=step) == expected
 
 
-def test_check_path_validates_its_input():
+def test_first_collision_validates_its_input():
     good = deg([60, 0], [90, 0])
     for bad_step in (0, -1, np.nan, np.inf):
         with pytest.raises(ValueError, match="max_step_deg"):
-            check_path(ARM, DISC, good, max_step_deg=bad_step)
+            first_collision(ARM, DISC, good, max_step_deg=bad_step)
     for bad_path in (np.zeros(2), np.zeros((0, 2)), np.zeros((3, 3)), [[0.0, np.nan]]):
         with pytest.raises(ValueError, match="path"):
-            check_path(ARM, DISC, bad_path)
+            first_collision(ARM, DISC, bad_path)
     with pytest.raises(ValueError, match="max_step_deg"):
-        check_path(ARM, DISC, good, max_step_deg=1e-7)
+        first_collision(ARM, DISC, good, max_step_deg=1e-7)
 
 
 def test_given_labels_give_the_same_paths_and_are_checked():
@@ -349,10 +349,12 @@ def test_given_labels_give_the_same_paths_and_are_checked():
     goal = cs.q_of(12, 12)
     for wrap in (False, True):
         for cut in (True, False):
-            wave = wavefront(cs, goal, wrap, corner_cutting=cut)
+            wave = wavefront(cs, goal, wrap=wrap, corner_cutting=cut)
             for i, j in zip(*np.nonzero(~occ)):
-                a = wavefront_path(cs, cs.q_of(i, j), goal, wrap, cut)
-                b = wavefront_path(cs, cs.q_of(i, j), goal, wrap, cut, labels=wave)
+                a = wavefront_path(cs, cs.q_of(i, j), goal, wrap=wrap, corner_cutting=cut)
+                b = wavefront_path(
+                    cs, cs.q_of(i, j), goal, wrap=wrap, corner_cutting=cut, labels=wave
+                )
                 assert a.status == b.status
                 np.testing.assert_array_equal(a.path, b.path)
     free = np.argwhere(~occ)
