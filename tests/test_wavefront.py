@@ -1,54 +1,40 @@
 """Wave-front labels, wave-front paths and the dense path re-check.
 
-The labels are compared with a slow, obviously-correct deque BFS written here; the paths
+The labels are compared with the slow, obviously-correct deque BFS of ``oracles.py``; the paths
 and ``first_collision`` are checked through properties and hand-made cases, never against
 numbers produced by the code under test.
 """
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from oracles import bfs_labels, moore, neighbours
 
 from course_lib import Arm, Circle, CSpace, Rectangle, Workspace, build_cspace
 from course_lib.cspace import collides
-from course_lib.wavefront import first_collision, wavefront, wavefront_path
+from course_lib.wavefront import (
+    _neighbour_table,
+    first_collision,
+    moore_steps,
+    wave_labels,
+    wave_path,
+    wavefront,
+    wavefront_path,
+)
 
-MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
+MOORE = moore(2)
 
 
 def moves(occ, i, j, wrap, corner_cutting):
-    """The cells one Moore step from (i, j), one at a time, by the planner's rules."""
-    n = occ.shape[0]
-    for di, dj in MOORE:
-        a, b = i + di, j + dj
-        if wrap:
-            a, b = a % n, b % n
-        elif not (0 <= a < n and 0 <= b < n):
-            continue
-        if not corner_cutting and di and dj and occ[a, j] and occ[i, b]:
-            continue  # the two orthogonal cells are (i + di, j) and (i, j + dj)
-        yield a, b
+    """The cells one Moore step from (i, j) by the planner's rules (the shared oracle's)."""
+    return neighbours(occ, (i, j), wrap=wrap, corner_cutting=corner_cutting)
 
 
-def reference_labels(
-    occ: np.ndarray, goal: tuple[int, int], wrap: bool, corner_cutting: bool
-) -> np.ndarray:
-    """Plain breadth-first search from the goal, one cell at a time."""
-    lab = np.where(occ, 1, 0)
-    lab[goal] = 2
-    queue = deque([goal])
-    while queue:
-        i, j = queue.popleft()
-        for a, b in moves(occ, i, j, wrap, corner_cutting):
-            if lab[a, b] == 0:
-                lab[a, b] = lab[i, j] + 1
-                queue.append((a, b))
-    return lab
+def reference_labels(occ, goal, wrap, corner_cutting):
+    return bfs_labels(occ, goal, wrap=wrap, corner_cutting=corner_cutting)
 
 
 def step_of(c0: tuple[int, int], c1: tuple[int, int], n: int, wrap: bool) -> tuple[int, int]:
@@ -367,3 +353,163 @@ def test_given_labels_give_the_same_paths_and_are_checked():
         wavefront_path(cs, cs.q_of(*free[1]), goal, labels=bad)
     with pytest.raises(ValueError, match="wave grid"):
         wavefront_path(cs, cs.q_of(*free[1]), goal, labels=np.zeros((3, 3), dtype=int))
+
+
+# ---------------------------------------------------------------- the grid-level wave
+
+shapes = st.lists(st.integers(1, 7), min_size=1, max_size=3).map(tuple)
+
+
+def random_occupancy(shape, density, seed):
+    rng = np.random.default_rng(seed)
+    occ = rng.random(shape) < density
+    goal = tuple(int(rng.integers(s)) for s in shape)
+    occ[goal] = False
+    return occ, goal
+
+
+@settings(max_examples=150, deadline=None)
+@given(shapes, st.floats(0.0, 0.7), st.integers(0, 2**32 - 1), st.booleans(), st.booleans())
+def test_wave_labels_match_the_oracle_in_any_dimension(shape, density, seed, wrap, cut):
+    occ, goal = random_occupancy(shape, density, seed)
+    occ.flags.writeable = False  # a read-only grid is fine: it is only read
+    lab = wave_labels(occ, goal, wrap=wrap, corner_cutting=cut)
+    assert lab.shape == occ.shape and np.issubdtype(lab.dtype, np.integer)
+    np.testing.assert_array_equal(lab, bfs_labels(occ, goal, wrap=wrap, corner_cutting=cut))
+
+
+@settings(max_examples=100, deadline=None)
+@given(shapes, st.floats(0.0, 0.6), st.integers(0, 2**32 - 1), st.booleans(), st.booleans())
+def test_wave_path_descends_one_value_per_allowed_step(shape, density, seed, wrap, cut):
+    occ, goal = random_occupancy(shape, density, seed)
+    lab = bfs_labels(occ, goal, wrap=wrap, corner_cutting=cut)
+    for start in map(tuple, np.argwhere(lab != 1)):
+        path = wave_path(lab, start, wrap=wrap, corner_cutting=cut)
+        if lab[start] == 0:
+            assert path is None
+            continue
+        assert path.shape == (lab[start] - 1, occ.ndim)
+        assert np.issubdtype(path.dtype, np.integer)
+        cells = [tuple(int(k) for k in c) for c in path]
+        assert cells[0] == start and cells[-1] == goal
+        for c0, c1 in zip(cells, cells[1:]):
+            allowed = set(neighbours(occ, c0, wrap=wrap, corner_cutting=cut))
+            assert c1 in allowed and lab[c1] == lab[c0] - 1
+
+
+def test_a_rectangular_grid_needs_no_padding():
+    # notebook 06's 7 x 9 hand-made grid used to be padded to 9 x 9
+    occ = np.zeros((7, 9), dtype=bool)
+    occ[1:6, 4] = True
+    lab = wave_labels(occ, (3, 7))
+    np.testing.assert_array_equal(lab, bfs_labels(occ, (3, 7)))
+    path = wave_path(lab, (3, 1))
+    assert path[0].tolist() == [3, 1] and path[-1].tolist() == [3, 7]
+    assert len(path) - 1 == lab[3, 1] - 2
+
+
+def test_corner_cutting_in_three_dimensions():
+    # a body diagonal between six occupied corners, and a face diagonal between two
+    cube = np.ones((2, 2, 2), dtype=bool)
+    cube[0, 0, 0] = cube[1, 1, 1] = False
+    assert wave_labels(cube, (1, 1, 1))[0, 0, 0] == 3
+    assert wave_labels(cube, (1, 1, 1), corner_cutting=False)[0, 0, 0] == 0
+    assert wave_path(wave_labels(cube, (1, 1, 1)), (0, 0, 0)).tolist() == [[0, 0, 0], [1, 1, 1]]
+    cube[0, 1, 1] = False  # one free corner: the body diagonal is no longer a squeeze
+    assert wave_labels(cube, (1, 1, 1), corner_cutting=False)[0, 0, 0] == 3
+    face = np.array([[[False, True], [True, False]]])
+    assert wave_labels(face, (0, 1, 1))[0, 0, 0] == 3
+    assert wave_labels(face, (0, 1, 1), corner_cutting=False)[0, 0, 0] == 0
+    assert len(moore_steps(3)) == 26 and len(set(moore_steps(3))) == 26
+
+
+def test_grid_level_input_is_checked():
+    occ = np.zeros((4, 5), dtype=bool)
+    with pytest.raises(TypeError, match="wrap"):
+        wave_labels(occ, (0, 0), wrap="no")
+    with pytest.raises(TypeError, match="corner_cutting"):
+        wave_labels(occ, (0, 0), corner_cutting=1)
+    with pytest.raises(TypeError, match="occupied"):
+        wave_labels(occ.astype(int), (0, 0))
+    with pytest.raises(ValueError, match="goal"):
+        wave_labels(occ, (0, 5))
+    with pytest.raises(ValueError, match="goal"):
+        wave_labels(occ, (0, 0, 0))
+    with pytest.raises(TypeError, match="goal"):
+        wave_labels(occ, (0.0, 1))
+    with pytest.raises(TypeError, match="goal"):
+        wave_labels(occ, 3)
+    occ[1, 1] = True
+    with pytest.raises(ValueError, match="goal.*occupied"):
+        wave_labels(occ, (1, 1))
+    lab = wave_labels(occ, (0, 0))
+    with pytest.raises(ValueError, match="start.*obstacle"):
+        wave_path(lab, (1, 1))
+    with pytest.raises(TypeError, match="labels"):
+        wave_path(lab.astype(float), (0, 1))
+    with pytest.raises(TypeError, match="wrap"):
+        wave_path(lab, (0, 1), wrap="no")
+    with pytest.raises(ValueError, match="labelled 2"):
+        wave_path(np.where(lab == 2, 3, lab), (0, 1))
+    assert wave_path(lab, (0, 0)).tolist() == [[0, 0]]  # the goal itself: no step
+
+
+def test_wrappers_take_their_flags_by_keyword_only_and_as_bools():
+    cs = CSpace.from_occupancy(np.zeros((6, 6), dtype=bool))
+    a, b = cs.q_of(0, 0), cs.q_of(3, 3)
+    with pytest.raises(TypeError):
+        wavefront(cs, b, True)
+    with pytest.raises(TypeError):
+        wavefront_path(cs, a, b, True)
+    for call in (
+        lambda: wavefront(cs, b, wrap="no"),
+        lambda: wavefront_path(cs, a, b, wrap="no"),
+        lambda: wavefront_path(cs, a, b, wrap=np.array([True, False])),
+    ):
+        with pytest.raises(TypeError, match="wrap"):
+            call()
+    with pytest.raises(TypeError, match="corner_cutting"):
+        wavefront_path(cs, a, b, corner_cutting="False")
+    with pytest.raises(TypeError):
+        first_collision(ARM, DISC, deg([60, 0], [90, 0]), 0.5)
+
+
+def test_labels_that_are_not_a_wave_get_a_sentence():
+    occ = np.zeros((8, 8), dtype=bool)
+    occ[2:6, 4] = True
+    cs = CSpace.from_occupancy(occ)
+    goal, start = cs.q_of(4, 7), cs.q_of(4, 0)
+    lab = wavefront(cs, goal)
+    bad = lab.copy()
+    bad[4, 0] = 40  # no neighbour is labelled 39
+    with pytest.raises(ValueError, match="not a wave-front"):
+        wavefront_path(cs, start, goal, labels=bad)
+    # labels computed on the torus, walked without wrap: a step the walk may not take
+    torus = wavefront(cs, cs.q_of(4, 7), wrap=True)
+    with pytest.raises(ValueError, match="not a wave-front.*wrap"):
+        wavefront_path(cs, start, goal, labels=torus)
+
+
+def test_the_cached_neighbour_table_stays_read_only():
+    table = _neighbour_table((9, 9), False)
+    assert table is _neighbour_table((9, 9), False)  # cached: shared by every call
+    with pytest.raises(ValueError):
+        table[0, 0] = 5
+    with pytest.raises(ValueError):
+        table.flags.writeable = True
+    with pytest.raises(ValueError):  # nor through the array it is a view of
+        np.asarray(table.base).flags.writeable = True
+
+
+def test_first_collision_refuses_a_step_too_small_to_count():
+    # max_step_deg=1e-20 overflowed the step count and called a colliding path safe
+    path = deg([60, 0], [100, 0], [120, 0])
+    assert first_collision(ARM, DISC, path) == 0
+    for tiny in (1e-20, 1e-300, 5e-324):
+        with pytest.raises(ValueError, match="max_step_deg"):
+            first_collision(ARM, DISC, path, max_step_deg=tiny)
+    # a zero-length segment needs no sub-steps: it is tested at its point whatever the step
+    for tiny in (1e-6, 1e-320, 5e-324):
+        assert first_collision(ARM, DISC, deg([100, 0], [100, 0]), max_step_deg=tiny) == 0
+        assert first_collision(ARM, DISC, deg([60, 0]), max_step_deg=tiny) is None
+    assert first_collision(ARM, DISC, path, max_step_deg=1e300) == 0  # one step, both ends
