@@ -5,10 +5,10 @@ Usage::
     python -m course_lib.release SOURCE_DIR OUT_DIR [--force]
     course-release SOURCE_DIR OUT_DIR [--force]
 
-Every notebook under ``SOURCE_DIR`` (searched recursively; hidden folders such as
-``.ipynb_checkpoints`` are skipped, and so is ``OUT_DIR`` if it lies inside) is written to
-the same relative path under ``OUT_DIR``, changed as nbgrader's ``generate_assignment``
-changes it:
+Every notebook under ``SOURCE_DIR`` (searched recursively, following links to folders once
+each, and saying so when a link leads back to a folder already searched; hidden folders such
+as ``.ipynb_checkpoints`` are skipped) is written to the same relative path under
+``OUT_DIR``, changed as nbgrader's ``generate_assignment`` changes it:
 
 - every region from a line containing ``BEGIN SOLUTION`` to a line containing
   ``END SOLUTION`` (both lines included) becomes the stub, indented like the ``BEGIN`` line:
@@ -24,12 +24,28 @@ changes it:
 
 Only notebooks are written: other files under ``SOURCE_DIR`` are not copied (they might hold
 solutions). A solution or hidden-test region in a cell that nbgrader's metadata does not mark
-as a solution or grade cell, or markers that do not pair up, stop the run with an error that
-names the notebook and the cell, as does a missing ``SOURCE_DIR`` or one with no notebooks.
+as a solution or grade cell, markers that do not pair up, or an nbgrader flag (``solution``,
+``grade``, ``locked``, ``task``) that is not a JSON boolean (nbgrader's schema refuses it
+too; the string ``"false"`` is not read as true or false but refused) stop the run with an
+error that names the notebook and the cell, as does a missing ``SOURCE_DIR`` or one with no
+notebooks.
 
-Nothing is overwritten without ``--force``: if any target file exists, the run stops before
-writing anything and names those files (a student's work is never lost by accident). All
-notebooks are processed in memory first, so an error in one leaves no half-written release.
+Nothing is lost and nothing is half-written:
+
+- ``OUT_DIR`` may not be, contain or lie inside ``SOURCE_DIR``;
+- a target that leads through a link into ``SOURCE_DIR`` is refused, even with
+  ``--force``; with ``--force`` a link elsewhere is replaced by the file, never written
+  through;
+- a path in the way (a file where a folder must go, a folder where a notebook must go) is
+  reported before anything is written;
+- nothing is overwritten without ``--force``: if any target exists, the run stops before
+  writing anything and names those files (a student's work is never lost by accident);
+- every notebook is processed in memory, then written into a temporary folder beside
+  ``OUT_DIR`` and moved into place (one rename per notebook, or of the whole folder when
+  ``OUT_DIR`` is new) only when all of them were written. A run that fails or is killed
+  before that leaves ``OUT_DIR`` as it was; its leftover temporary folder is removed by the
+  next run.
+
 One line is printed for every notebook written.
 
 Examples
@@ -52,8 +68,11 @@ from __future__ import annotations
 
 import argparse
 import copy
+import os
 import re
+import shutil
 import sys
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -103,6 +122,32 @@ def _nbgrader(cell: NotebookNode) -> dict:
     return meta if isinstance(meta, dict) else {}
 
 
+#: nbgrader's cell metadata schema (v3) makes these JSON booleans.
+_FLAGS = ("solution", "grade", "locked", "task")
+
+
+def _checked_nbgrader(cell: NotebookNode, where: str) -> dict:
+    """The cell's nbgrader metadata, after checking its flags are real booleans.
+
+    nbgrader validates the metadata against its JSON schema and refuses a notebook whose
+    ``solution``, ``grade``, ``locked`` or ``task`` is not ``true``/``false``; so does this
+    tool, rather than guess (``bool("false")`` is True).
+    """
+    raw = cell.get("metadata", {}).get("nbgrader")
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict):
+        raise ReleaseError(f"{where}: metadata.nbgrader must be an object, got {raw!r}")
+    for key in _FLAGS:
+        if key in raw and not isinstance(raw[key], bool):
+            raise ReleaseError(
+                f"{where}: nbgrader {key!r} is {raw[key]!r}, not true or false; nbgrader's "
+                "metadata schema allows only a JSON boolean there (nbgrader refuses the "
+                "notebook too), so fix the metadata rather than have it guessed"
+            )
+    return raw
+
+
 def _where(name: str, index: int, cell: NotebookNode) -> str:
     first = next((ln.strip() for ln in cell.source.splitlines() if ln.strip()), "")
     if len(first) > 50:
@@ -148,7 +193,7 @@ def _release(nb: NotebookNode, name: str) -> tuple[NotebookNode, ReleaseStats]:
     stats = ReleaseStats()
     for index, cell in enumerate(nb.cells):
         where = _where(name, index, cell)
-        meta = _nbgrader(cell)
+        meta = _checked_nbgrader(cell, where)
         is_solution = bool(meta.get("solution"))
         is_grade = bool(meta.get("grade"))
         source = cell.source
@@ -231,21 +276,115 @@ def release_notebook(nb: NotebookNode, *, name: str = "notebook") -> NotebookNod
     return _release(nb, name)[0]
 
 
-def _notebooks(source: Path, out: Path) -> list[Path]:
-    found = []
-    for path in sorted(source.rglob("*.ipynb")):
-        rel = path.relative_to(source)
-        if any(part.startswith(".") for part in rel.parts):
-            continue
-        if path.resolve().is_relative_to(out):
-            continue
-        found.append(path)
-    return found
+def _notebooks(source: Path) -> tuple[list[tuple[Path, Path]], list[str]]:
+    """Every notebook under ``source`` as ``(path, relative path)``, and notes on what was skipped.
+
+    Hidden files and folders (``.ipynb_checkpoints``) are skipped. Symbolic links to folders
+    are followed (an instructor may link a shared folder in), once per real folder: a link
+    back to a folder already searched is skipped, and said so in the notes.
+    """
+    found: list[tuple[Path, Path]] = []
+    notes: list[str] = []
+    seen: set[Path] = set()
+
+    def walk(folder: Path, rel: Path) -> None:
+        real = folder.resolve()
+        if real in seen:
+            notes.append(f"skipped {folder}: a link to a folder already searched ({real})")
+            return
+        seen.add(real)
+        for entry in sorted(folder.iterdir(), key=lambda e: e.name):
+            if entry.name.startswith("."):
+                continue
+            if entry.is_dir():  # follows a link to a folder
+                walk(entry, rel / entry.name)
+            elif entry.name.endswith(".ipynb") and entry.is_file():
+                found.append((entry, rel / entry.name))
+            elif entry.name.endswith(".ipynb"):
+                notes.append(f"skipped {entry}: not a file (a broken link?)")
+
+    walk(source, Path())
+    return found, notes
 
 
 def _error(message: str) -> int:
     print(f"course-release: error: {message}", file=sys.stderr)
     return 1
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    return path == folder or path.is_relative_to(folder)
+
+
+def _conflicts(out: Path, targets: list[Path]) -> list[str]:
+    """Paths under ``out`` that are in the way of a target (a file where a folder must go...)."""
+    problems = []
+    for target in targets:
+        rel = target.relative_to(out)
+        for k in range(1, len(rel.parts)):
+            parent = out.joinpath(*rel.parts[:k])
+            if parent.exists() and not parent.is_dir():
+                problems.append(f"{parent} is a file, but {target} needs it to be a folder")
+                break
+            if not parent.exists() and parent.is_symlink():
+                problems.append(f"{parent} is a broken link, but {target} needs a folder there")
+                break
+        else:
+            if target.is_dir():
+                problems.append(f"{target} is a folder, not a notebook")
+    return list(dict.fromkeys(problems))
+
+
+_TMP_MARK = ".course-release-incomplete"
+
+
+def _scratch(out: Path) -> Path:
+    """A fresh temporary folder beside ``out`` (inside it if that is another file system).
+
+    Leftovers of a killed earlier run beside ``out`` (recognised by their name and marker
+    file) are removed first.
+    """
+    parent = out.parent
+    while not parent.is_dir() and parent != parent.parent:  # OUT's folder may not exist yet
+        parent = parent.parent
+    prefix = f".{out.name}.course-release-"
+    for old in parent.glob(prefix + "*"):
+        if old.is_dir() and not old.is_symlink() and (old / _TMP_MARK).is_file():
+            shutil.rmtree(old, ignore_errors=True)
+    where = parent
+    if out.is_dir() and os.stat(out).st_dev != os.stat(parent).st_dev:
+        where, prefix = out, ".course-release-"  # a mount point: rename only works inside
+    tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=where))
+    (tmp / _TMP_MARK).write_text("an unfinished course-release; safe to delete\n")
+    return tmp
+
+
+def _write_notebook(path: Path, nb: NotebookNode) -> None:
+    """Write one notebook to a new file (never through an existing file or link)."""
+    text = nbformat.writes(nb)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "x", encoding="utf-8") as fh:
+        fh.write(text if text.endswith("\n") else text + "\n")
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def _publish(tmp: Path, out: Path, rels: list[Path]) -> None:
+    """Move the finished notebooks from ``tmp`` into ``out``, one atomic rename each.
+
+    When ``out`` does not exist yet, the whole folder is renamed into place at once.
+    ``os.replace`` replaces a link at the target by the file; it never writes through it.
+    """
+    (tmp / _TMP_MARK).unlink()
+    if not out.exists() and not out.is_symlink():
+        out.parent.mkdir(parents=True, exist_ok=True)
+        os.replace(tmp, out)
+        return
+    for rel in rels:
+        target = out / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        os.replace(tmp / rel, target)
+    shutil.rmtree(tmp, ignore_errors=True)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -260,14 +399,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         0 on success; 1 when nothing was written (a missing source, no notebooks, a bad
-        marker, or targets that exist without ``--force``); argparse exits with 2 on bad usage.
+        marker, ``OUT_DIR`` overlapping ``SOURCE_DIR``, a link or path conflict in
+        ``OUT_DIR``, or targets that exist without ``--force``); argparse exits with 2 on
+        bad usage.
     """
     parser = argparse.ArgumentParser(
         prog="course-release",
         description=(
             "Write student versions of the course notebooks: solution regions replaced by "
             "'# YOUR CODE HERE' / 'raise NotImplementedError()', hidden tests removed, all "
-            "outputs and widget state cleared. Only notebooks are written."
+            "outputs and widget state cleared. Only notebooks are written, all or none."
         ),
     )
     parser.add_argument("source_dir", metavar="SOURCE_DIR", help="folder of source notebooks")
@@ -284,40 +425,89 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _error(f"SOURCE_DIR {str(source)!r} is not a folder")
     if out.exists() and not out.is_dir():
         return _error(f"OUT_DIR {str(out)!r} exists and is not a folder")
-    if out.resolve() == source.resolve():
+    if out.is_symlink() and not out.exists():
+        return _error(f"OUT_DIR {str(out)!r} is a broken link; remove it or give a folder")
+    src_real, out_real = source.resolve(), out.resolve()
+    if out_real == src_real:
         return _error(
             "OUT_DIR is SOURCE_DIR; the student versions would overwrite the solutions. "
             "Give another folder."
         )
-    paths = _notebooks(source, out.resolve())
-    if not paths:
+    if _inside(src_real, out_real):
+        return _error(
+            f"OUT_DIR {str(out)!r} contains SOURCE_DIR {str(source)!r}: the student versions "
+            "would be written among the instructor's files. Give a folder outside it, e.g. "
+            f"{str(out / 'student')!r}."
+        )
+    if _inside(out_real, src_real):
+        return _error(
+            f"OUT_DIR {str(out)!r} is inside SOURCE_DIR {str(source)!r}: the student versions "
+            "would sit beside the solutions (and be released again next time). Give a folder "
+            "outside it."
+        )
+    found, notes = _notebooks(source)
+    for note in notes:
+        print(f"course-release: {note}", file=sys.stderr)
+    if not found:
         return _error(f"no notebooks (*.ipynb) in SOURCE_DIR {str(source)!r}")
 
     released = []
-    for path in paths:
-        rel = path.relative_to(source)
+    for path, rel in found:
         try:
             nb = nbformat.read(path, as_version=4)
         except Exception as exc:  # unreadable JSON or not a notebook
-            return _error(f"cannot read {path}: {exc}")
+            return _error(f"cannot read {path}: {exc}; nothing was written")
         try:
             student, stats = _release(nb, str(path))
         except ReleaseError as exc:
             return _error(f"{exc}; nothing was written")
-        released.append((out / rel, student, stats))
+        released.append((rel, student, stats))
 
-    existing = [str(target) for target, _, _ in released if target.exists()]
+    targets = [out / rel for rel, _, _ in released]
+    sources = {path.resolve() for path, _ in found}
+    into_source = [
+        f"{t} -> {t.resolve()}"
+        for t in targets
+        if _inside(t.resolve(), src_real) or t.resolve() in sources
+    ]
+    if into_source:
+        listed = "\n  ".join(into_source)
+        return _error(
+            f"{len(into_source)} target(s) in OUT_DIR lead, through a link, into SOURCE_DIR "
+            f"or onto a source notebook; writing there would destroy the solutions. Nothing "
+            f"was written (not even with --force). Remove the links:\n  {listed}"
+        )
+    conflicts = _conflicts(out, targets)
+    if conflicts:
+        listed = "\n  ".join(conflicts)
+        return _error(f"paths in OUT_DIR are in the way; nothing was written:\n  {listed}")
+    existing = [str(t) for t in targets if t.exists() or t.is_symlink()]
     if existing and not args.force:
         listed = "\n  ".join(existing)
         return _error(
             f"refusing to overwrite {len(existing)} existing file(s) (a student's work may be "
             f"in them); nothing was written. Use --force to overwrite:\n  {listed}"
         )
-    for target, student, stats in released:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        text = nbformat.writes(student)
-        target.write_text(text if text.endswith("\n") else text + "\n", encoding="utf-8")
-        print(f"wrote {target} ({stats})")
+
+    try:
+        tmp = _scratch(Path(os.path.abspath(out)))
+    except OSError as exc:
+        return _error(f"cannot make a temporary folder beside OUT_DIR {str(out)!r}: {exc}")
+    try:
+        for rel, student, _ in released:
+            _write_notebook(tmp / rel, student)
+    except (OSError, ValueError) as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        return _error(f"writing the student versions failed ({exc}); OUT_DIR was not changed")
+    try:
+        _publish(tmp, out, [rel for rel, _, _ in released])
+    except OSError as exc:  # pragma: no cover - a rename that fails after the checks above
+        return _error(
+            f"moving the student versions into {out} failed ({exc}); every file there is "
+            f"whole, some may be the new versions, the rest are still in {tmp}"
+        )
+    for rel, _, stats in released:
+        print(f"wrote {out / rel} ({stats})")
     print(f"{len(released)} student notebook{'s' if len(released) != 1 else ''} in {out}")
     return 0
 

@@ -504,3 +504,250 @@ def test_nbgrader_generate_assignment_removes_what_we_remove(tmp_path):
             assert mine.execution_count is None and their.execution_count is None
         for key in ("editable", "deletable"):
             assert mine.metadata.get(key, True) == their.metadata.get(key, True), key
+
+
+# --------------------------------------------------------------------------------------
+# Nothing lost, nothing half-written (issue 10)
+# --------------------------------------------------------------------------------------
+
+
+def snapshot(folder: Path) -> dict[str, str]:
+    """Every entry under ``folder`` (links not followed): file bytes, link targets, folders."""
+    if not folder.exists():
+        return {}
+    state = {}
+    for path in sorted(folder.rglob("*")):
+        rel = path.relative_to(folder).as_posix()
+        if path.is_symlink():
+            state[rel] = "link -> " + os.readlink(path)
+        elif path.is_dir():
+            state[rel] = "folder"
+        else:
+            state[rel] = path.read_bytes().hex()
+    return state
+
+
+def test_a_link_in_out_to_a_source_notebook_is_never_written_through(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    out.mkdir()
+    solution = course / "01_fixture.ipynb"
+    before = solution.read_bytes()
+    (out / "01_fixture.ipynb").symlink_to(solution)
+    for force in ([], ["--force"]):
+        assert main([str(course), str(out), *force]) == 1
+        err = capsys.readouterr().err
+        assert "through a link" in err and str(out / "01_fixture.ipynb") in err
+        assert "nothing was written" in err.lower()
+    assert solution.read_bytes() == before  # the instructor's solution survives --force
+    assert SECRET_LINES[0] in solution.read_text()
+    assert not (out / "part2").exists()
+
+
+def test_a_linked_folder_in_out_that_leads_into_the_source_is_refused(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    out.mkdir()
+    (out / "part2").symlink_to(course / "part2", target_is_directory=True)
+    before = snapshot(course)
+    assert main([str(course), str(out), "--force"]) == 1
+    assert "through a link" in capsys.readouterr().err
+    assert snapshot(course) == before
+
+
+def test_force_replaces_a_link_elsewhere_by_the_file_without_writing_through_it(course, tmp_path):
+    out = tmp_path / "student"
+    out.mkdir()
+    elsewhere = tmp_path / "notes.ipynb"
+    elsewhere.write_text("the instructor's other file")
+    (out / "01_fixture.ipynb").symlink_to(elsewhere)
+    assert main([str(course), str(out), "--force"]) == 0
+    assert not (out / "01_fixture.ipynb").is_symlink()
+    assert "NotImplementedError" in (out / "01_fixture.ipynb").read_text()
+    assert elsewhere.read_text() == "the instructor's other file"
+
+
+def test_out_containing_or_inside_the_source_is_a_clear_error(course, tmp_path, capsys):
+    before = snapshot(tmp_path)
+    # `course-release notebooks .`: the output folder contains the source folder
+    assert main([str(course), str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert "contains SOURCE_DIR" in err and "no notebooks" not in err
+    cwd = os.getcwd()
+    try:
+        os.chdir(tmp_path)
+        assert main([course.name, "."]) == 1
+        assert "contains SOURCE_DIR" in capsys.readouterr().err
+    finally:
+        os.chdir(cwd)
+    assert main([str(course), str(course / "student")]) == 1
+    assert "inside SOURCE_DIR" in capsys.readouterr().err
+    (tmp_path / "dangling").symlink_to(tmp_path / "nowhere")
+    assert main([str(course), str(tmp_path / "dangling")]) == 1
+    assert "broken link" in capsys.readouterr().err
+    (tmp_path / "dangling").unlink()
+    assert snapshot(tmp_path) == before
+
+
+def test_a_path_conflict_in_out_is_a_message_before_anything_is_written(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    out.mkdir()
+    (out / "part2").write_text("a file where the release needs a folder")
+    before = snapshot(out)
+    for force in ([], ["--force"]):
+        assert main([str(course), str(out), *force]) == 1
+        err = capsys.readouterr().err
+        assert "in the way" in err and str(out / "part2") in err and "Traceback" not in err
+        assert snapshot(out) == before  # not even 01_fixture.ipynb was written
+    (out / "part2").unlink()
+    (out / "part2").symlink_to(tmp_path / "gone")
+    assert main([str(course), str(out), "--force"]) == 1
+    assert "broken link" in capsys.readouterr().err
+    (out / "part2").unlink()
+    (out / "01_fixture.ipynb").mkdir()
+    assert main([str(course), str(out), "--force"]) == 1
+    assert "is a folder, not a notebook" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("key", ["solution", "grade", "locked", "task"])
+@pytest.mark.parametrize("value", ["false", "true", 0, 1, None])
+def test_nbgrader_flags_must_be_booleans(key, value):
+    nb = new_notebook()
+    meta = solution_meta("answer")
+    meta["nbgrader"][key] = value
+    nb.cells = [new_markdown_cell("intro"), new_code_cell("answer = 42", metadata=meta)]
+    with pytest.raises(ReleaseError, match=rf"cell 2 .*nbgrader '{key}' is {value!r}.*boolean"):
+        release_notebook(nb, name="05.ipynb")
+
+
+def test_a_string_false_solution_flag_does_not_turn_a_cell_into_a_stub(tmp_path, capsys):
+    nb = new_notebook()
+    meta = check_meta("show")
+    meta["nbgrader"].update(grade=False, locked=False, solution="false")
+    nb.cells = [new_code_cell("print('the model answer')", metadata=meta)]
+    src = tmp_path / "src"
+    write(nb, src / "01.ipynb")
+    assert main([str(src), str(tmp_path / "out")]) == 1
+    assert "'solution' is 'false'" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_notebooks_in_a_linked_sub_folder_are_released(course, tmp_path, capsys):
+    shared = tmp_path / "shared"
+    write(fixture_notebook(), shared / "03_shared.ipynb")
+    (course / "linked").symlink_to(shared, target_is_directory=True)
+    (course / "part2" / "loop").symlink_to(course, target_is_directory=True)  # a cycle
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    captured = capsys.readouterr()
+    released = sorted(p.relative_to(out).as_posix() for p in out.rglob("*.ipynb"))
+    assert released == ["01_fixture.ipynb", "linked/03_shared.ipynb", "part2/02_fixture.ipynb"]
+    assert "NotImplementedError" in (out / "linked" / "03_shared.ipynb").read_text()
+    assert "already searched" in captured.err and "loop" in captured.err  # said, not silent
+
+
+def test_a_write_that_fails_midway_leaves_out_unchanged(course, tmp_path, monkeypatch, capsys):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    before = snapshot(out)
+    real = nbformat.writes
+    calls = []
+
+    def failing(nb, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        return real(nb, *args, **kwargs)
+
+    monkeypatch.setattr(nbformat, "writes", failing)
+    (course / "01_fixture.ipynb").write_text(
+        nbformat.writes(release_notebook(fixture_notebook()))  # a changed source
+    )
+    capsys.readouterr()
+    assert main([str(course), str(out), "--force"]) == 1
+    assert "No space left" in capsys.readouterr().err
+    assert snapshot(out) == before
+    assert [p.name for p in tmp_path.iterdir() if "course-release" in p.name] == []
+
+
+KILLER = """
+import os, signal, sys
+import nbformat
+calls = []
+real = nbformat.writes
+def writes(nb, *args, **kwargs):
+    calls.append(1)
+    text = real(nb, *args, **kwargs)
+    if len(calls) == 2:  # the second notebook: die half-way, as a killed process does
+        os.kill(os.getpid(), signal.SIGKILL)
+    return text
+nbformat.writes = writes
+from course_lib.release import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.skipif(not hasattr(os, "kill") or os.name != "posix", reason="needs SIGKILL")
+@pytest.mark.parametrize("first_release", [False, True])
+def test_a_release_killed_midway_leaves_out_unchanged_and_a_rerun_works(
+    course, tmp_path, first_release
+):
+    out = tmp_path / "student"
+    if first_release:
+        assert main([str(course), str(out)]) == 0
+        changed = fixture_notebook()  # the next release changes a notebook and adds one
+        changed.cells.insert(1, new_markdown_cell("A new introduction."))
+        write(changed, course / "01_fixture.ipynb")
+        write(fixture_notebook(), course / "04_new.ipynb")
+    before = snapshot(out)
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    killed = subprocess.run(
+        [sys.executable, "-c", KILLER, str(course), str(out), "--force"],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert killed.returncode == -9, killed.stderr
+    assert snapshot(out) == before  # no new, truncated or half-replaced notebook
+    args = [str(course), str(out)] + (["--force"] if first_release else [])
+    again = subprocess.run(
+        [sys.executable, "-m", "course_lib.release", *args],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert again.returncode == 0, again.stderr  # nothing to mistake for a student's work
+    for path in out.rglob("*.ipynb"):
+        nbformat.validate(nbformat.read(path, as_version=4))
+    assert [p.name for p in tmp_path.iterdir() if "course-release" in p.name] == []
+
+
+def test_think_answers_in_markdown_become_your_answer_here():
+    # a "think" question: a Markdown solution cell (grade false) with a solution region
+    nb = new_notebook()
+    think = new_markdown_cell(
+        "**Think.** Why does the wave need no gradient?\n\n"
+        "### BEGIN SOLUTION\n"
+        "Because it counts steps from the goal; the model answer.\n"
+        "### END SOLUTION\n\n"
+        "(Two sentences are enough.)",
+        metadata={
+            "nbgrader": {
+                "grade": False,
+                "grade_id": "think_wave",
+                "locked": False,
+                "schema_version": 3,
+                "solution": True,
+                "task": False,
+            }
+        },
+    )
+    nb.cells = [think]
+    student = release_notebook(nb)
+    assert student.cells[0].source == (
+        "**Think.** Why does the wave need no gradient?\n\n"
+        f"{TEXT_STUB}\n\n(Two sentences are enough.)"
+    )
+    assert TEXT_STUB == "YOUR ANSWER HERE"
+    assert student.cells[0].metadata["deletable"] is False
+    assert "editable" not in student.cells[0].metadata

@@ -503,11 +503,13 @@ def test_the_cached_neighbour_table_stays_read_only():
 
 def test_first_collision_refuses_a_step_too_small_to_count():
     # max_step_deg=1e-20 overflowed the step count and called a colliding path safe
+    wall = Workspace(obstacles=[Rectangle(49.9, 50.1, 40, 60)])  # the old code said None
+    for ws, path in ((wall, deg([60, 0], [80, 0], [100, 0])), (DISC, deg([60, 0], [100, 0]))):
+        assert first_collision(ARM, ws, path) is not None
+        for tiny in (1e-20, 1e-300, 5e-324):
+            with pytest.raises(ValueError, match="max_step_deg"):
+                first_collision(ARM, ws, path, max_step_deg=tiny)
     path = deg([60, 0], [100, 0], [120, 0])
-    assert first_collision(ARM, DISC, path) == 0
-    for tiny in (1e-20, 1e-300, 5e-324):
-        with pytest.raises(ValueError, match="max_step_deg"):
-            first_collision(ARM, DISC, path, max_step_deg=tiny)
     # a zero-length segment needs no sub-steps: it is tested at its point whatever the step
     for tiny in (1e-6, 1e-320, 5e-324):
         assert first_collision(ARM, DISC, deg([100, 0], [100, 0]), max_step_deg=tiny) == 0
