@@ -34,7 +34,9 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import number
+from ._constants import TWO_PI
+from ._validate import check_memory, configuration, flag, instance, number
+from ._validate import path as path_of
 from .cspace import CSpace, collides
 from .geometry import Workspace
 from .kinematics import Arm
@@ -49,8 +51,6 @@ __all__ = [
     "MOORE_STEPS",
     "moore_steps",
 ]
-
-TWO_PI = 2.0 * np.pi
 
 #: The eight Moore steps ``(di, dj)`` in ``(alpha, beta)`` index space, in compass order
 #: (each 45 deg clockwise from the one before when ``alpha`` is drawn along x). In 2-D the
@@ -182,12 +182,6 @@ def _graph(occupied: NDArray[np.bool_], wrap: bool, corner_cutting: bool) -> NDA
     return table
 
 
-def _flag(name: str, value: object) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
-
-
 def _occupancy(occupied: ArrayLike) -> NDArray[np.bool_]:
     occ = np.asarray(occupied)
     if occ.dtype != bool:
@@ -217,6 +211,28 @@ def _cell(name: str, cell: object, shape: tuple[int, ...]) -> tuple[int, ...]:
     if any(not 0 <= k < s for k, s in zip(out, shape)):
         raise ValueError(f"{name} {tuple(out)} is outside the grid of shape {shape}")
     return tuple(out)
+
+
+def _check_wave_memory(shape: tuple[int, ...], corner_cutting: bool, *, walk: bool = False) -> None:
+    """Refuse, before allocating, a wave whose arrays exceed the memory budget.
+
+    Counted at the peak: the neighbour table (8 bytes per cell and step, twice while a
+    cached one is frozen; without corner cutting two more masked copies and a mask), and
+    per cell the labels, the visit marks and the rings (32 bytes), or for a walk only the
+    flattened labels (8 bytes).
+    """
+    size = math.prod(shape)
+    m = 3 ** len(shape) - 1
+    table = 8.0 * m * size
+    need = table * (2 if table <= _CACHE_MAX_BYTES else 1)
+    if not corner_cutting:
+        need += 2 * table + m * size
+    need += (8 if walk else 32) * size
+    check_memory(
+        f"the wave-front over a {' x '.join(map(str, shape))} grid ({size:,} cells, "
+        f"{m} neighbours each)",
+        need,
+    )
 
 
 def _ring_labels(occ: NDArray[np.bool_], goal: int, table: NDArray[np.intp]) -> NDArray[np.int_]:
@@ -294,6 +310,10 @@ def wave_labels(
         bool.
     ValueError
         If ``goal`` is outside the grid or occupied.
+    MemoryBudgetError
+        Before allocating, if the labels and the neighbour table would exceed the memory
+        budget (:func:`course_lib._validate.set_memory_budget`; 512 MiB by default, a 0.125
+        deg C-space needs about 760 MiB).
 
     Examples
     --------
@@ -311,11 +331,12 @@ def wave_labels(
            [4, 4, 4]])
     """
     occ = _occupancy(occupied)
-    wrap = _flag("wrap", wrap)
-    corner_cutting = _flag("corner_cutting", corner_cutting)
+    wrap = flag("wrap", wrap)
+    corner_cutting = flag("corner_cutting", corner_cutting)
     g = _cell("goal", goal, occ.shape)
     if occ[g]:
         raise ValueError(f"goal cell {g} is occupied; the wave-front needs a free goal")
+    _check_wave_memory(occ.shape, corner_cutting)
     table = _graph(occ, wrap, corner_cutting)
     return _ring_labels(occ, int(np.ravel_multi_index(g, occ.shape)), table)[:-1].reshape(occ.shape)
 
@@ -436,8 +457,8 @@ def wave_path(
     [[0, 3], [0, 0]]
     """
     lab = _labels_grid(labels)
-    wrap = _flag("wrap", wrap)
-    corner_cutting = _flag("corner_cutting", corner_cutting)
+    wrap = flag("wrap", wrap)
+    corner_cutting = flag("corner_cutting", corner_cutting)
     s = _cell("start", start, lab.shape)
     value = int(lab[s])
     if value == 1:
@@ -446,25 +467,13 @@ def wave_path(
         raise ValueError(f"labels are not a wave-front: start cell {s} is labelled {value}")
     if value == 0:
         return None
+    _check_wave_memory(lab.shape, corner_cutting, walk=True)
     goals = np.flatnonzero(lab.ravel() == 2)
     if goals.size != 1:
         raise ValueError(f"labels are not a wave-front: {goals.size} cells are labelled 2, not one")
     table = _graph(lab == 1, wrap, corner_cutting)
     cells = _walk(lab, int(np.ravel_multi_index(s, lab.shape)), int(goals[0]), table, wrap)
     return np.stack(np.unravel_index(np.asarray(cells, dtype=np.intp), lab.shape), axis=1)
-
-
-def _config(name: str, q: ArrayLike) -> NDArray[np.float64]:
-    try:
-        q = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a configuration (alpha, beta), got {q!r}") from None
-    if q.shape != (2,) or not np.all(np.isfinite(q)):
-        raise ValueError(
-            f"{name} must be one finite configuration (alpha, beta) in radians, "
-            f"shape (2,); got {q!r}"
-        )
-    return q
 
 
 def _free_cell(cspace: CSpace, name: str, q: NDArray[np.float64]) -> tuple[int, int]:
@@ -479,11 +488,6 @@ def _free_cell(cspace: CSpace, name: str, q: NDArray[np.float64]) -> tuple[int, 
             f"free {name}"
         )
     return i, j
-
-
-def _check_cspace(cspace: object) -> None:
-    if not isinstance(cspace, CSpace):
-        raise TypeError(f"cspace must be a CSpace, got {type(cspace).__name__}")
 
 
 def wavefront(
@@ -535,8 +539,8 @@ def wavefront(
     >>> wavefront(cs, cs.q_of(2, 0), wrap=True)[2]
     array([2, 3, 1, 4, 3])
     """
-    _check_cspace(cspace)
-    goal_cell = _free_cell(cspace, "goal", _config("goal", goal))
+    instance("cspace", cspace, CSpace)
+    goal_cell = _free_cell(cspace, "goal", configuration("goal", goal))
     return wave_labels(cspace.occupied, goal_cell, wrap=wrap, corner_cutting=corner_cutting)
 
 
@@ -622,11 +626,11 @@ def wavefront_path(
     >>> wavefront_path(cs, cs.q_of(0, 0), cs.q_of(3, 5), labels=wave).iterations  # via (0, 3)
     6
     """
-    _check_cspace(cspace)
-    start_q = _config("start", start)
-    goal_q = _config("goal", goal)
-    wrap = _flag("wrap", wrap)
-    corner_cutting = _flag("corner_cutting", corner_cutting)
+    instance("cspace", cspace, CSpace)
+    start_q = configuration("start", start)
+    goal_q = configuration("goal", goal)
+    wrap = flag("wrap", wrap)
+    corner_cutting = flag("corner_cutting", corner_cutting)
     start_cell = _free_cell(cspace, "start", start_q)
     goal_cell = _free_cell(cspace, "goal", goal_q)
     if labels is None:
@@ -691,19 +695,10 @@ def first_collision(
     >>> first_collision(arm, ws, path)  # but between 90 and 120 deg link 2 crosses the disc
     1
     """
-    if not isinstance(arm, Arm):
-        raise TypeError(f"arm must be an Arm, got {arm!r}")
-    if not isinstance(workspace, Workspace):
-        raise TypeError(f"workspace must be a Workspace, got {workspace!r}")
+    instance("arm", arm, Arm)
+    instance("workspace", workspace, Workspace)
     step = number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
-    try:
-        p = np.array(path, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError("path must be an array of configurations, shape (M, 2)") from None
-    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 1:
-        raise ValueError(f"path must have shape (M, 2) with M >= 1, got {p.shape}")
-    if not np.all(np.isfinite(p)):
-        raise ValueError("path must hold finite angles (radians)")
+    p = path_of("path", path)
 
     if len(p) == 1:
         p = np.concatenate([p, p])

@@ -7,6 +7,8 @@ numbers produced by the code under test.
 
 from __future__ import annotations
 
+import tracemalloc
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -14,8 +16,10 @@ from hypothesis import strategies as st
 from oracles import bfs_labels, moore, neighbours
 
 from course_lib import Arm, Circle, CSpace, Rectangle, Workspace, build_cspace
+from course_lib._validate import MemoryBudgetError, memory_budget, set_memory_budget
 from course_lib.cspace import collides
 from course_lib.wavefront import (
+    _cached_table,
     _neighbour_table,
     first_collision,
     moore_steps,
@@ -515,3 +519,59 @@ def test_first_collision_refuses_a_step_too_small_to_count():
         assert first_collision(ARM, DISC, deg([100, 0], [100, 0]), max_step_deg=tiny) == 0
         assert first_collision(ARM, DISC, deg([60, 0]), max_step_deg=tiny) is None
     assert first_collision(ARM, DISC, path, max_step_deg=1e300) == 0  # one step, both ends
+
+
+# ---------------------------------------------------------------- the memory budget
+
+
+@pytest.fixture
+def budget():
+    """Set the memory budget for one test; the default comes back afterwards."""
+    old = memory_budget()
+    yield set_memory_budget
+    set_memory_budget(old)
+
+
+def test_a_wave_too_big_for_the_budget_is_refused_before_allocating(budget):
+    # 0.125 deg: the old code needed over 700 MiB for this (a 2 GB Binder kernel dies)
+    occ = np.zeros((2880, 2880), dtype=bool)
+    cs = CSpace.from_occupancy(occ)
+    tracemalloc.start()
+    try:
+        with pytest.raises(MemoryBudgetError, match=r"2880 x 2880 grid \(8,294,400 cells.*MiB"):
+            wavefront(cs, cs.q_of(0, 0))
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 2**20  # refused before anything grid-sized was allocated
+    assert isinstance(MemoryBudgetError("x"), ValueError)
+    budget(1)
+    small = np.zeros((200, 200), dtype=bool)
+    with pytest.raises(MemoryBudgetError):
+        wave_labels(small, (0, 0))
+    with pytest.raises(MemoryBudgetError):
+        wave_path(np.full((400, 400), 3), (0, 0))
+    budget(None)
+    assert wave_labels(small, (0, 0))[199, 199] == 201
+
+
+@pytest.mark.parametrize(
+    ("shape", "cut"),
+    [((700, 700), True), ((700, 700), False), ((1100, 1000), True), ((60, 60, 60), False)],
+)
+def test_the_memory_estimate_bounds_the_real_peak(budget, shape, cut):
+    rng = np.random.default_rng(5)
+    occ = rng.random(shape) < 0.2
+    occ[(0,) * len(shape)] = False
+    _cached_table.cache_clear()  # a cold call: the table is built inside the measurement
+    tracemalloc.start()
+    try:
+        wave_labels(occ, (0,) * len(shape), corner_cutting=cut)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    budget(peak / 2**20)  # a budget of exactly the real peak: the estimate must exceed it
+    with pytest.raises(MemoryBudgetError):
+        wave_labels(occ, (0,) * len(shape), corner_cutting=cut)
+    budget(2 * peak / 2**20)  # and it is not wildly pessimistic
+    wave_labels(occ, (0,) * len(shape), corner_cutting=cut)
