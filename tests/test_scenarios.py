@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from course_lib import Arm, Workspace, build_cspace, check_path, wavefront_path
+from course_lib import Arm, Workspace, build_cspace, first_collision, wavefront_path
 from course_lib.potential import PotentialField
 from course_lib.scenarios import (
     ALL,
@@ -68,7 +68,7 @@ def test_descent_reaches_the_goal_on_the_paths(name: str) -> None:
     assert np.linalg.norm(r.path[-1] - sc.goal_q()) <= sc.step
     assert np.all(sc.cspace().is_free(r.path))
     # re-checked densely with the exact collision test, between the grid samples too
-    assert check_path(sc.arm, sc.workspace, r.path) is None
+    assert first_collision(sc.arm, sc.workspace, r.path) is None
     # the obstacle matters: the path comes within rho0 of the disc's C-space image
     bare = build_cspace(sc.arm, dataclasses.replace(sc.workspace, obstacles=()), sc.resolution_deg)
     image = sc.cspace().occupied & ~bare.occupied
@@ -87,7 +87,7 @@ def test_local_minimum_traps_descent_but_not_the_wavefront() -> None:
     assert np.linalg.norm(r.path[-1] - sc.goal_q()) > 10 * sc.step  # nowhere near the goal
     w = wavefront_path(sc.cspace(), sc.start_q(), sc.goal_q())
     assert w.status == "reached"
-    assert check_path(sc.arm, sc.workspace, w.path) is None
+    assert first_collision(sc.arm, sc.workspace, w.path) is None
 
 
 @pytest.mark.parametrize("aggregate", ["max", "sum"])
