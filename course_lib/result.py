@@ -7,7 +7,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["PlanResult"]
+from ._validate import choice, integer, path, readonly
+
+__all__ = ["PlanResult", "PLAN_STATUSES"]
+
+#: Every stop reason a planner reports.
+PLAN_STATUSES = ("reached", "local_minimum", "collision", "max_iterations", "unreachable")
 
 
 @dataclass(frozen=True, eq=False)
@@ -21,9 +26,15 @@ class PlanResult:
         ``"max_iterations"`` (gradient descent) or ``"reached"``, ``"unreachable"``
         (wave-front).
     path : ndarray, shape (M, 2)
-        Configurations visited, radians, start first (``M >= 1``).
+        Configurations visited, radians, start first (``M >= 1``); a read-only copy.
     iterations : int
-        Steps taken.
+        Steps taken, ``>= 0``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For an unknown status, a path that is not finite ``(M, 2)`` with ``M >= 1``, a
+        negative or non-integer ``iterations``.
 
     Examples
     --------
@@ -35,6 +46,11 @@ class PlanResult:
     status: str
     path: NDArray[np.float64]
     iterations: int
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", choice("status", self.status, PLAN_STATUSES))
+        object.__setattr__(self, "path", readonly(path("path", self.path)))
+        object.__setattr__(self, "iterations", integer("iterations", self.iterations, low=0))
 
     @property
     def reached(self) -> bool:

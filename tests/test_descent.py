@@ -381,3 +381,19 @@ def test_the_three_signatures_are_the_options() -> None:
         ], fn.__name__
         kinds = [p.kind for p in params]
         assert kinds[-2:] == [inspect.Parameter.KEYWORD_ONLY] * 2
+
+
+def test_a_plan_result_is_a_validated_value() -> None:
+    from course_lib import PlanResult
+
+    r = gradient_descent(open_field(), (4.0, 5.0), 0.1)
+    with pytest.raises(ValueError, match="read-only"):
+        r.path[0, 0] = 9.0
+    with pytest.raises(ValueError, match="WRITEABLE"):
+        r.path.flags.writeable = True
+    with pytest.raises(ValueError, match="status"):
+        PlanResult("done", np.zeros((1, 2)), 0)
+    with pytest.raises(ValueError, match="path"):
+        PlanResult("reached", np.zeros((0, 2)), 0)
+    with pytest.raises(TypeError, match="iterations"):
+        PlanResult("reached", np.zeros((1, 2)), 0.0)
