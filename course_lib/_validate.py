@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
@@ -75,6 +75,17 @@ def _real(name: str, value: Any, rule: str) -> float:
         return math.inf if value > 0 else -math.inf
 
 
+def _range_words(low: float | None, high: float | None, strict: bool, fmt: str) -> str:
+    """ " in [low, high]", " > low", " <= high" or "" (``strict`` excludes ``low``)."""
+    if low is not None and high is not None:
+        return f" in {'(' if strict else '['}{low:{fmt}}, {high:{fmt}}]"
+    if low is not None:
+        return f" {'>' if strict else '>='} {low:{fmt}}"
+    if high is not None:
+        return f" <= {high:{fmt}}"
+    return ""
+
+
 def number(
     name: str,
     value: Any,
@@ -124,13 +135,7 @@ def number(
     ...
     TypeError: step must be a finite number, got str '0.5'
     """
-    rule = "a finite number"
-    if low is not None and high is not None:
-        rule += f" in {'(' if strict else '['}{low:g}, {high:g}]"
-    elif low is not None:
-        rule += f" {'>' if strict else '>='} {low:g}"
-    elif high is not None:
-        rule += f" <= {high:g}"
+    rule = "a finite number" + _range_words(low, high, strict, "g")
     if unit:
         rule += f" ({unit})"
     v = _real(name, value, rule)
@@ -169,13 +174,7 @@ def integer(
     ...
     TypeError: window must be an integer >= 1, got float 2.0
     """
-    rule = "an integer"
-    if low is not None and high is not None:
-        rule += f" in [{low}, {high}]"
-    elif low is not None:
-        rule += f" >= {low}"
-    elif high is not None:
-        rule += f" <= {high}"
+    rule = "an integer" + _range_words(low, high, False, "")
     if _is_bool(value) or not isinstance(value, (numbers.Integral, np.integer)):
         raise TypeError(f"{name} must be {rule}, got {_type_name(value)} {_show(value)}")
     v = int(value)
@@ -317,6 +316,17 @@ def pair(
     return float(arr[0]), float(arr[1])
 
 
+def _shaped(
+    name: str, value: Any, rule: str, fits: Callable[[tuple[int, ...]], bool]
+) -> NDArray[np.float64]:
+    """A fresh finite float array whose shape ``fits``, or the error naming ``name``."""
+    arr = _float_array(name, value, rule)
+    if not fits(arr.shape):
+        raise ValueError(f"{name} must be {rule}, got shape {arr.shape}")
+    _finite(name, arr, rule, value)
+    return arr
+
+
 def configuration(name: str, value: Any) -> NDArray[np.float64]:
     """``value`` as a fresh finite float array of shape ``(2,)``: ``(alpha, beta)`` radians.
 
@@ -327,14 +337,10 @@ def configuration(name: str, value: Any) -> NDArray[np.float64]:
     >>> configuration("q", [np.inf, 0])  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: q must be a finite configuration (alpha, beta) in radians; it holds inf ...
+    ValueError: q must be a finite configuration (alpha, beta) in radians, shape (2,); it ...
     """
-    rule = "a finite configuration (alpha, beta) in radians"
-    arr = _float_array(name, value, rule)
-    if arr.shape != (2,):
-        raise ValueError(f"{name} must be {rule}, shape (2,), got shape {arr.shape}")
-    _finite(name, arr, rule, value)
-    return arr
+    rule = "a finite configuration (alpha, beta) in radians, shape (2,)"
+    return _shaped(name, value, rule, lambda shape: shape == (2,))
 
 
 def configurations(name: str, value: Any) -> NDArray[np.float64]:
@@ -349,12 +355,8 @@ def configurations(name: str, value: Any) -> NDArray[np.float64]:
     ...
     ValueError: q must be finite configurations (alpha, beta) in radians, shape (..., 2), got ...
     """
-    rule = "finite configurations (alpha, beta) in radians"
-    arr = _float_array(name, value, rule)
-    if arr.shape[-1:] != (2,):
-        raise ValueError(f"{name} must be {rule}, shape (..., 2), got shape {arr.shape}")
-    _finite(name, arr, rule, value)
-    return arr
+    rule = "finite configurations (alpha, beta) in radians, shape (..., 2)"
+    return _shaped(name, value, rule, lambda shape: shape[-1:] == (2,))
 
 
 def path(name: str, value: Any) -> NDArray[np.float64]:
@@ -370,11 +372,9 @@ def path(name: str, value: Any) -> NDArray[np.float64]:
     ValueError: path must be a path of finite configurations, shape (M, 2) with M >= 1, got ...
     """
     rule = "a path of finite configurations, shape (M, 2) with M >= 1"
-    arr = _float_array(name, value, rule)
-    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
-        raise ValueError(f"{name} must be {rule}, got shape {arr.shape}")
-    _finite(name, arr, rule, value)
-    return arr
+    return _shaped(
+        name, value, rule, lambda shape: len(shape) == 2 and shape[1] == 2 and shape[0] >= 1
+    )
 
 
 def readonly(array: Any) -> NDArray[Any]:
@@ -453,11 +453,16 @@ def set_memory_budget(mib: float | None) -> float:
     if mib is None:
         _budget_mib = DEFAULT_MEMORY_BUDGET_MIB
     else:
-        v = _real("mib", mib, "a number of MiB > 0")
-        if not v > 0:
-            raise ValueError(f"mib must be a number of MiB > 0, got {_show(mib)}")
-        _budget_mib = v
+        _budget_mib = _budget("mib", mib)
     return previous
+
+
+def _budget(name: str, value: Any) -> float:
+    """A budget in MiB: a number > 0, ``math.inf`` allowed (no guard)."""
+    v = _real(name, value, "a number of MiB > 0")
+    if not v > 0:
+        raise ValueError(f"{name} must be a number of MiB > 0, got {_show(value)}")
+    return v
 
 
 def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -> None:
@@ -487,12 +492,7 @@ def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -
     ...
     course_lib._validate.MemoryBudgetError: the potential grid (4 arrays of ... needs 2,048 MiB, ...
     """
-    if budget_mib is None:
-        budget = _budget_mib
-    else:
-        budget = _real("budget_mib", budget_mib, "a number of MiB > 0")
-        if not budget > 0:
-            raise ValueError(f"budget_mib must be a number of MiB > 0, got {_show(budget_mib)}")
+    budget = _budget_mib if budget_mib is None else _budget("budget_mib", budget_mib)
     need = _real("nbytes", nbytes, "a number of bytes") / MIB
     if need > budget:
         raise MemoryBudgetError(

@@ -27,6 +27,21 @@ __all__ = ["Arm", "UnreachableError"]
 _BOUNDARY_RTOL = 1e-9
 
 
+def _broadcast_finite(
+    first: tuple[str, ArrayLike], second: tuple[str, ArrayLike], what: str
+) -> tuple[NDArray, NDArray]:
+    """Two named arguments as finite float arrays broadcast together (errors name them)."""
+    (na, va), (nb, vb) = first, second
+    a, b = finite_array(na, va, what), finite_array(nb, vb, what)
+    try:
+        a, b = np.broadcast_arrays(a, b)
+    except ValueError:
+        raise ValueError(
+            f"{na} and {nb} must broadcast together, got shapes {a.shape} and {b.shape}"
+        ) from None
+    return a, b
+
+
 class UnreachableError(ValueError):
     """A target point lies outside the annulus the arm can reach."""
 
@@ -105,14 +120,7 @@ class Arm:
         >>> tip.round(6).tolist()
         [[2.0, 0.0], [1.0, 1.0]]
         """
-        a = finite_array("alpha", alpha, "finite angles in radians")
-        b = finite_array("beta", beta, "finite angles in radians")
-        try:
-            a, b = np.broadcast_arrays(a, b)
-        except ValueError:
-            raise ValueError(
-                f"alpha and beta must broadcast together, got shapes {a.shape} and {b.shape}"
-            ) from None
+        a, b = _broadcast_finite(("alpha", alpha), ("beta", beta), "finite angles in radians")
         base = np.asarray(self.base)
         elbow = base + self.l1 * np.stack([np.cos(a), np.sin(a)], axis=-1)
         ab = a - b
@@ -157,14 +165,7 @@ class Arm:
         True
         """
         choice("elbow", elbow, ELBOWS)
-        px = finite_array("x", x, "finite target coordinates")
-        py = finite_array("y", y, "finite target coordinates")
-        try:
-            px, py = np.broadcast_arrays(px, py)
-        except ValueError:
-            raise ValueError(
-                f"x and y must broadcast together, got shapes {px.shape} and {py.shape}"
-            ) from None
+        px, py = _broadcast_finite(("x", x), ("y", y), "finite target coordinates")
         dx = px - self.base[0]
         dy = py - self.base[1]
         d2 = dx * dx + dy * dy
