@@ -51,6 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._constants import TWO_PI
 from ._validate import check_memory, configuration, configurations, instance, integer, number
 from .cspace import CSpace
 from .potential import PotentialField
@@ -160,10 +161,40 @@ def _swept_hits(cs: CSpace, p: NDArray, q: NDArray) -> tuple[NDArray, NDArray]:
     t = np.sort(np.concatenate(ts, axis=1), axis=1)
     mid = 0.5 * (t[:, :-1] + t[:, 1:])
     pieces = p[:, None, :] + mid[..., None] * d[:, None, :]
-    occupied = ~cs.is_free(pieces)
+    occupied = _occupied_at(cs, pieces)
     hit = occupied.any(axis=1)
     first_piece = np.argmax(occupied, axis=1)
     return hit, pieces[np.arange(len(p)), first_piece]
+
+
+def _occupied_at(cs: CSpace, q: NDArray) -> NDArray[np.bool_]:
+    """``~cs.is_free(q)`` for the descent's own (finite) configurations, unchecked."""
+    k = np.rint(np.mod(q, TWO_PI) / cs.step).astype(np.intp) % cs.n
+    return cs.occupied[k[..., 0], k[..., 1]]
+
+
+def _step_crosses(cs: CSpace, p: NDArray, q: NDArray) -> tuple[NDArray, NDArray]:
+    """:func:`_swept_hits`, sparing the steps that provably cross no other cell.
+
+    A step between two cells that are the same or share an edge lies in their union, a
+    rectangle; one between diagonal neighbours lies in their 2 x 2 block, so it can only
+    cross the two other cells of the block. Only steps longer than that, or diagonal ones
+    with an occupied cell in the block, take the full test.
+    """
+    n = cs.n
+    a = np.rint(p / cs.step).astype(np.intp)
+    b = np.rint(q / cs.step).astype(np.intp)
+    d = np.abs(b - a)
+    far = (d[:, 0] > 1) | (d[:, 1] > 1)
+    diagonal = (d[:, 0] == 1) & (d[:, 1] == 1)
+    occ = cs.occupied
+    corner = occ[b[:, 0] % n, a[:, 1] % n] | occ[a[:, 0] % n, b[:, 1] % n]
+    risky = np.flatnonzero(far | (diagonal & corner))
+    crossed = np.zeros(len(p), dtype=bool)
+    inside = q.copy()
+    if risky.size:
+        crossed[risky], inside[risky] = _swept_hits(cs, p[risky], q[risky])
+    return crossed, inside
 
 
 def _descend(
@@ -213,8 +244,8 @@ def _descend(
             if active.size == 0:
                 break
         new = qa + (step / norm)[:, None] * f
-        hit = ~cs.is_free(new)
-        crossed, inside = _swept_hits(cs, qa, new)
+        hit = _occupied_at(cs, new)
+        crossed, inside = _step_crosses(cs, qa, new)
         jumped = crossed & ~hit  # the step's end is free but it passed an occupied cell
         new[jumped] = inside[jumped]
         hit |= crossed

@@ -397,3 +397,36 @@ def test_a_plan_result_is_a_validated_value() -> None:
         PlanResult("reached", np.zeros((0, 2)), 0)
     with pytest.raises(TypeError, match="iterations"):
         PlanResult("reached", np.zeros((1, 2)), 0.0)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), cells=st.floats(0.05, 4.0))
+def test_swept_cells_against_dense_sampling(seed: int, cells: float) -> None:
+    from course_lib.descent import _step_crosses, _swept_hits
+
+    rng = np.random.default_rng(seed)
+    cs = CSpace.from_occupancy(rng.random((12, 12)) < 0.3)
+    h = cs.step
+    p = rng.uniform(-2 * np.pi, 4 * np.pi, size=(200, 2))  # across the wrap, too
+    p = p[cs.is_free(p)][:40]  # a descent step starts from a free configuration
+    angle = rng.uniform(0, 2 * np.pi, size=len(p))
+    q = p + cells * h * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    end = ~cs.is_free(q)
+    crossed, inside = _swept_hits(cs, p, q)
+    quick, quick_inside = _step_crosses(cs, p, q)
+    # the shortcut skips only what the descent decides anyway: the end cell
+    np.testing.assert_array_equal(quick | end, crossed | end)
+    jumped = crossed & ~end
+    np.testing.assert_array_equal(quick_inside[jumped], inside[jumped])
+    s = np.linspace(0, 1, 4001)[None, :, None]
+    dense = ~cs.is_free(p[:, None, :] + s * (q - p)[:, None, :])
+    assert np.all(crossed[dense.any(axis=1)]), "an occupied cell on the step was missed"
+    for k in np.flatnonzero(crossed):
+        assert not cs.is_free(inside[k])
+        # the reported point lies on the step, in the first occupied cell along it
+        t = np.dot(inside[k] - p[k], q[k] - p[k]) / np.dot(q[k] - p[k], q[k] - p[k])
+        np.testing.assert_allclose(inside[k], p[k] + t * (q[k] - p[k]), atol=1e-12)
+        if dense[k].any():
+            first = p[k] + s[0, np.argmax(dense[k]), 0] * (q[k] - p[k])
+            same = [int(c) for c in cs.cell_of(inside[k])] == [int(c) for c in cs.cell_of(first)]
+            assert same or t < s[0, np.argmax(dense[k]), 0]  # or a clip too thin to sample
