@@ -409,20 +409,23 @@ class PotentialField:
         da = cs.alphas[:, None] - self.goal[0]
         db = cs.betas[None, :] - self.goal[1]
         pot = 0.5 * self.zeta * (da * da + db * db)
-        force = np.empty((n, n, 2))
-        force[..., 0] = -self.zeta * da
-        force[..., 1] = -self.zeta * db
+        fa = np.broadcast_to(-self.zeta * da, (n, n))
+        fb = np.broadcast_to(-self.zeta * db, (n, n))
         if self.eta > 0 and occ.any():
             if self.aggregate == "max":
                 rep_pot, rep_fa, rep_fb = self._grid_max()
             else:
                 rep_pot, rep_fa, rep_fb = self._grid_sum()
             pot += rep_pot
-            force[..., 0] += rep_fa
-            force[..., 1] += rep_fb
-        pot[occ] = np.inf
-        force[occ] = 0.0
-        return pot, force
+            fa = fa + rep_fa
+            fb = fb + rep_fb
+        else:
+            fa, fb = fa.copy(), fb.copy()
+        # masks on the 2-d components, then one stack (masking the (N, N, 2) array is slow)
+        np.copyto(pot, np.inf, where=occ)
+        np.copyto(fa, 0.0, where=occ)
+        np.copyto(fb, 0.0, where=occ)
+        return pot, np.stack([fa, fb], axis=-1)
 
     def _grid_max(self) -> tuple[NDArray, NDArray, NDArray]:
         cs = self.cspace
@@ -471,9 +474,8 @@ class PotentialField:
             far = rep_pot < 0.5 * kmin * self.eta
         else:
             far = back(_kernel_spectrum(n, self.rho0, r, size, "count")) < 0.5
-        rep_pot[far] = 0.0
-        rep_fa[far] = 0.0
-        rep_fb[far] = 0.0
+        for rep in (rep_pot, rep_fa, rep_fb):
+            np.copyto(rep, 0.0, where=far)
         return rep_pot, rep_fa, rep_fb
 
 
