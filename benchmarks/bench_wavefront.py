@@ -7,14 +7,19 @@ Baselines, measured in the same run:
   scipy is timed on the search alone while ``wavefront`` is timed end to end (input checks,
   labels, output array). scipy returns the visiting order only, not the wave values.
 - A plain Python ``collections.deque`` BFS over nested lists, the version a student writes.
-- For ``check_path``: one ``collides`` call per segment in a Python loop.
+- For ``first_collision``: one ``collides`` call per segment in a Python loop.
 
-``wavefront`` caches its neighbour table per grid size, so the medians are warm calls; the
+``wavefront`` caches its neighbour table per grid shape, so the medians are warm calls; the
 "cold" row clears that cache inside the timed region.
+
+The comparison with scipy is also timed in CPU time of this thread (``time.thread_time``,
+best of several rounds): on a machine shared with other processes the wall time mostly
+measures the load, while the CPU time of two single-threaded searches compares the work.
 """
 
 from __future__ import annotations
 
+import time
 from collections import deque
 
 import numpy as np
@@ -27,7 +32,8 @@ from course_lib.cspace import collides
 from course_lib.wavefront import (
     _cached_table,
     _neighbour_table,
-    check_path,
+    first_collision,
+    wave_labels,
     wavefront,
     wavefront_path,
 )
@@ -40,7 +46,7 @@ GOAL = np.array(ARM.inverse(60, 40, elbow="up"))
 
 def _sparse_graph(cs) -> csr_matrix:
     n = cs.n
-    table = _neighbour_table(n, False)
+    table = _neighbour_table((n, n), False)
     occ = np.append(cs.occupied.ravel(), True)
     src = np.repeat(np.arange(n * n), 8)
     dst = table.ravel()
@@ -63,6 +69,25 @@ def _deque_bfs(occ: list[list[bool]], goal: tuple[int, int]) -> list[list[int]]:
             if 0 <= p < n and 0 <= q < n and lab[p][q] == 0:
                 lab[p][q] = v
                 queue.append((p, q))
+    return lab
+
+
+def _deque_bfs_nd(occ: np.ndarray, goal: tuple[int, ...]) -> np.ndarray:
+    """A plain deque BFS over any shape (Moore steps, no wrap): the slow baseline in 3-D."""
+    steps = [d for d in np.ndindex(*(3,) * occ.ndim) if any(k != 1 for k in d)]
+    steps = [tuple(k - 1 for k in d) for d in steps]
+    lab = np.where(occ, 1, 0)
+    lab[goal] = 2
+    queue = deque([goal])
+    shape = occ.shape
+    while queue:
+        cell = queue.popleft()
+        v = lab[cell] + 1
+        for d in steps:
+            nxt = tuple(c + k for c, k in zip(cell, d))
+            if all(0 <= c < s for c, s in zip(nxt, shape)) and lab[nxt] == 0:
+                lab[nxt] = v
+                queue.append(nxt)
     return lab
 
 
@@ -90,6 +115,19 @@ def _best_medians(*fns, rounds: int = 5, repeat: int = 11) -> list[float]:
     return best
 
 
+def _best_cpu(*fns, rounds: int = 5, number: int = 20) -> list[float]:
+    """Best per-call CPU time (this thread) of each of ``fns``, in alternating rounds."""
+    best = [float("inf")] * len(fns)
+    for _ in range(rounds):
+        for k, fn in enumerate(fns):
+            fn()
+            t0 = time.thread_time()
+            for _ in range(number):
+                fn()
+            best[k] = min(best[k], (time.thread_time() - t0) / number)
+    return best
+
+
 def run() -> tuple[str, list[Row]]:
     rows: list[Row] = []
     for res in (2.0, 1.0, 0.5):
@@ -108,6 +146,14 @@ def run() -> tuple[str, list[Row]]:
         )
         note = f"{n}x{n}, {int(labels.max()) - 2} rings; scipy/ours = {t_scipy / t:.2f}"
         rows.append(Row(f"wavefront {res:g} deg", t, "scipy BFS (order only)", t_scipy, note))
+        c, c_scipy = _best_cpu(
+            lambda cs=cs: wavefront(cs, GOAL),
+            lambda g=graph, s=gi * n + gj: breadth_first_order(
+                g, s, directed=True, return_predecessors=False
+            ),
+        )
+        note = f"CPU time; ours/scipy = {c / c_scipy:.2f} (goal <= 3)"
+        rows.append(Row(f"wavefront {res:g} deg, CPU", c, "scipy BFS, CPU", c_scipy, note))
         occ = cs.occupied.tolist()
         assert _deque_bfs(occ, (gi, gj)) == labels.tolist()
         t_naive = median_time(lambda o=occ, g=(gi, gj): _deque_bfs(o, g), repeat=3)
@@ -146,8 +192,23 @@ def run() -> tuple[str, list[Row]]:
         ),
     ]
 
+    occ3 = np.random.default_rng(8).random((40, 40, 40)) < 0.2
+    occ3[0, 0, 0] = False
+    assert np.array_equal(wave_labels(occ3, (0, 0, 0)), _deque_bfs_nd(occ3, (0, 0, 0)))
+    (t3,) = _best_medians(lambda: wave_labels(occ3, (0, 0, 0)), rounds=3, repeat=5)
+    t3_naive = median_time(lambda: _deque_bfs_nd(occ3, (0, 0, 0)), repeat=1)
+    rows.append(
+        Row(
+            "wave_labels 40x40x40 (26 neighbours)",
+            t3,
+            "deque BFS (Python)",
+            t3_naive,
+            "the grid-level wave in 3-D",
+        )
+    )
+
     path = result.path
-    hit = check_path(ARM, WORKSPACE, path)
+    hit = first_collision(ARM, WORKSPACE, path)
     assert hit == _check_path_loop(path, 0.25)
     checks = int(
         np.sum(np.maximum(1, np.ceil(np.degrees(np.max(np.abs(np.diff(path, axis=0)), 1)) / 0.25)))
@@ -155,11 +216,11 @@ def run() -> tuple[str, list[Row]]:
         - 1
     )
     t_check, t_loop = _best_medians(
-        lambda: check_path(ARM, WORKSPACE, path), lambda: _check_path_loop(path, 0.25)
+        lambda: first_collision(ARM, WORKSPACE, path), lambda: _check_path_loop(path, 0.25)
     )
     rows.append(
         Row(
-            "check_path, that path, 0.25 deg",
+            "first_collision, that path, 0.25 deg",
             t_check,
             "collides per segment",
             t_loop,

@@ -218,8 +218,8 @@ def _check_wave_memory(shape: tuple[int, ...], corner_cutting: bool, *, walk: bo
 
     Counted at the peak: the neighbour table (8 bytes per cell and step, twice while a
     cached one is frozen; without corner cutting two more masked copies and a mask), and
-    per cell the labels, the visit marks and the rings (32 bytes), or for a walk only the
-    flattened labels (8 bytes).
+    per cell the labels, the visit marks, the stamps and the rings with their ring numbers
+    (40 bytes), or for a walk only the flattened labels (8 bytes).
     """
     size = math.prod(shape)
     m = 3 ** len(shape) - 1
@@ -227,7 +227,7 @@ def _check_wave_memory(shape: tuple[int, ...], corner_cutting: bool, *, walk: bo
     need = table * (2 if table <= _CACHE_MAX_BYTES else 1)
     if not corner_cutting:
         need += 2 * table + m * size
-    need += (8 if walk else 32) * size
+    need += (8 if walk else 40) * size
     check_memory(
         f"the wave-front over a {' x '.join(map(str, shape))} grid ({size:,} cells, "
         f"{m} neighbours each)",
@@ -236,39 +236,39 @@ def _check_wave_memory(shape: tuple[int, ...], corner_cutting: bool, *, walk: bo
 
 
 def _ring_labels(occ: NDArray[np.bool_], goal: int, table: NDArray[np.intp]) -> NDArray[np.int_]:
-    """Wave labels over the flattened grid plus one trailing blocked sentinel entry.
+    """Wave labels over the flattened grid.
 
-    One iteration per wave ring. ``seen`` is 0 for a free cell not yet reached and non-zero
-    otherwise; a ring's candidate cells (the neighbours of the previous ring) that are
-    still 0 each write their own position into ``seen`` and a cell keeps exactly the copy
-    whose write survived, which removes duplicates without sorting.
+    One iteration per wave ring. ``unseen`` marks the free cells not reached yet (the
+    off-grid sentinel, one past the last cell, is never unseen). A ring's candidates (the
+    unseen neighbours of the previous ring, with repeats) each write their own position into
+    ``stamp_of`` and a cell keeps exactly the copy whose write survived, which removes the
+    repeats without sorting.
     """
     size = occ.size
     flat_occ = occ.ravel()
+    unseen = np.append(~flat_occ, False)
+    unseen[goal] = False
     dtype = np.int32 if table.shape[1] * size < np.iinfo(np.int32).max else np.int64
-    seen = np.zeros(size + 1, dtype=dtype)
-    seen[:size][flat_occ] = -1
-    seen[size] = -1  # the off-grid sentinel is never entered
-    seen[goal] = -1
+    stamp_of = np.zeros(size + 1, dtype=dtype)
     stamps = np.arange(1, 1025, dtype=dtype)
     frontier = np.array([goal], dtype=np.intp)
     rings = []
+    rows, is_new, stamped = table.take, unseen.take, stamp_of.take
     for _ in range(size):  # at most one ring per cell: each one reaches a new cell
-        cand = table.take(frontier, axis=0).ravel()
-        cand = cand[seen.take(cand) == 0]
+        cand = rows(frontier, axis=0)  # (k, steps); the boolean index flattens it
+        cand = cand[is_new(cand)]
         k = cand.size
         if k == 0:
             break
         if k > stamps.size:
             stamps = np.arange(1, 2 * k + 1, dtype=dtype)
         stamp = stamps[:k]
-        seen[cand] = stamp
-        frontier = cand[seen.take(cand) == stamp]
+        stamp_of[cand] = stamp
+        frontier = cand[stamped(cand) == stamp]
+        unseen[frontier] = False
         rings.append(frontier)
 
-    lab = np.zeros(size + 1, dtype=np.int_)
-    lab[:size][flat_occ] = 1
-    lab[size] = 1
+    lab = flat_occ.astype(np.int_)
     lab[goal] = 2
     if rings:
         sizes = [r.size for r in rings]
@@ -313,7 +313,7 @@ def wave_labels(
     MemoryBudgetError
         Before allocating, if the labels and the neighbour table would exceed the memory
         budget (:func:`course_lib._validate.set_memory_budget`; 512 MiB by default, a 0.125
-        deg C-space needs about 760 MiB).
+        deg C-space needs about 820 MiB).
 
     Examples
     --------
@@ -338,7 +338,8 @@ def wave_labels(
         raise ValueError(f"goal cell {g} is occupied; the wave-front needs a free goal")
     _check_wave_memory(occ.shape, corner_cutting)
     table = _graph(occ, wrap, corner_cutting)
-    return _ring_labels(occ, int(np.ravel_multi_index(g, occ.shape)), table)[:-1].reshape(occ.shape)
+    flat_goal = sum(k * math.prod(occ.shape[a + 1 :]) for a, k in enumerate(g))
+    return _ring_labels(occ, flat_goal, table).reshape(occ.shape)
 
 
 def _labels_grid(labels: ArrayLike) -> NDArray[np.integer]:
