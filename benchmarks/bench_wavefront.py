@@ -12,13 +12,15 @@ Baselines, measured in the same run:
 ``wavefront`` caches its neighbour table per grid shape, so the medians are warm calls; the
 "cold" row clears that cache inside the timed region.
 
-The comparison with scipy is also timed in CPU time of this thread (``time.thread_time``,
-best of several rounds): on a machine shared with other processes the wall time mostly
-measures the load, while the CPU time of two single-threaded searches compares the work.
+The comparison with scipy is also timed in CPU time of this thread (``time.thread_time``),
+ours and scipy back to back in each of 15 rounds, and the median of the per-round ratios
+reported: on a machine shared with other processes the wall time mostly measures the load,
+while the CPU time of two single-threaded searches measured together compares the work.
 """
 
 from __future__ import annotations
 
+import statistics
 import time
 from collections import deque
 
@@ -115,17 +117,25 @@ def _best_medians(*fns, rounds: int = 5, repeat: int = 11) -> list[float]:
     return best
 
 
-def _best_cpu(*fns, rounds: int = 5, number: int = 20) -> list[float]:
-    """Best per-call CPU time (this thread) of each of ``fns``, in alternating rounds."""
-    best = [float("inf")] * len(fns)
+def _paired_cpu(ours, theirs, *, rounds: int = 15, number: int = 10) -> tuple[float, float, float]:
+    """CPU times (this thread) of ``ours`` and ``theirs``, measured back to back per round.
+
+    Returns the median of each and the median of the per-round ratios ours/theirs: the
+    two sides of a ratio see the same moment of a shared machine's load.
+    """
+    a, b, ratios = [], [], []
+    ours(), theirs()
     for _ in range(rounds):
-        for k, fn in enumerate(fns):
-            fn()
+        pair = []
+        for fn in (ours, theirs):
             t0 = time.thread_time()
             for _ in range(number):
                 fn()
-            best[k] = min(best[k], (time.thread_time() - t0) / number)
-    return best
+            pair.append((time.thread_time() - t0) / number)
+        a.append(pair[0])
+        b.append(pair[1])
+        ratios.append(pair[0] / pair[1])
+    return statistics.median(a), statistics.median(b), statistics.median(ratios)
 
 
 def run() -> tuple[str, list[Row]]:
@@ -146,13 +156,13 @@ def run() -> tuple[str, list[Row]]:
         )
         note = f"{n}x{n}, {int(labels.max()) - 2} rings; scipy/ours = {t_scipy / t:.2f}"
         rows.append(Row(f"wavefront {res:g} deg", t, "scipy BFS (order only)", t_scipy, note))
-        c, c_scipy = _best_cpu(
+        c, c_scipy, ratio = _paired_cpu(
             lambda cs=cs: wavefront(cs, GOAL),
             lambda g=graph, s=gi * n + gj: breadth_first_order(
                 g, s, directed=True, return_predecessors=False
             ),
         )
-        note = f"CPU time; ours/scipy = {c / c_scipy:.2f} (goal <= 3)"
+        note = f"CPU time, median of paired rounds: ours/scipy = {ratio:.2f} (goal <= 3)"
         rows.append(Row(f"wavefront {res:g} deg, CPU", c, "scipy BFS, CPU", c_scipy, note))
         occ = cs.occupied.tolist()
         assert _deque_bfs(occ, (gi, gj)) == labels.tolist()
