@@ -355,6 +355,9 @@ def _scratch(out: Path) -> Path:
     if out.is_dir() and os.stat(out).st_dev != os.stat(parent).st_dev:
         where, prefix = out, ".course-release-"  # a mount point: rename only works inside
     tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=where))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private; OUT gets a folder's usual mode
     (tmp / _TMP_MARK).write_text("an unfinished course-release; safe to delete\n")
     return tmp
 

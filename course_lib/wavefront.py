@@ -143,6 +143,7 @@ def _build_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
     return table
 
 
+@lru_cache(maxsize=8)
 def _corner_masks(ndim: int) -> list[tuple[int, list[int]]]:
     """For each diagonal step ``k``: the step indices of the other corners of its unit box."""
     steps = moore_steps(ndim)

@@ -751,3 +751,12 @@ def test_think_answers_in_markdown_become_your_answer_here():
     assert TEXT_STUB == "YOUR ANSWER HERE"
     assert student.cells[0].metadata["deletable"] is False
     assert "editable" not in student.cells[0].metadata
+
+
+def test_a_new_out_folder_gets_the_usual_permissions(course, tmp_path):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    usual = tmp_path / "made-by-mkdir"
+    usual.mkdir()
+    assert (out.stat().st_mode & 0o777) == (usual.stat().st_mode & 0o777)
+    assert ((out / "part2").stat().st_mode & 0o777) == (usual.stat().st_mode & 0o777)
