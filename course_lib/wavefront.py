@@ -422,9 +422,12 @@ def wave_path(
 ) -> NDArray[np.intp] | None:
     """The straightest fewest-step path down a wave-front grid from ``start`` to its goal.
 
-    Each step goes to a Moore neighbour labelled exactly one lower (see :func:`_walk` for
-    the tie-break that keeps the path straight); the obstacles are the cells labelled 1 and
-    the goal the cell labelled 2.
+    Each step goes to a Moore neighbour labelled exactly one lower; among several, the walk
+    keeps the path straight, preferring in turn a step that takes no coordinate further from
+    the goal cell, the smallest turn from the previous step, the step pointing most nearly
+    at the goal cell, and the first in :func:`moore_steps` (in 2-D exactly the rule of
+    :func:`wavefront_path`). The obstacles are the cells labelled 1, the goal the cell
+    labelled 2.
 
     Parameters
     ----------
