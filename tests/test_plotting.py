@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib
+import matplotlib.legend
 
 matplotlib.use("Agg")
 
@@ -305,3 +306,131 @@ def test_draw_basin_map_colours_each_outcome():
     with pytest.raises(ValueError, match="unknown outcomes"):
         draw_basin_map(np.full((4, 4), "lost"), cs, ax=ax)
     plt.close(fig)
+
+
+# --------------------------------------------------------------------------- bad input
+
+
+@pytest.mark.parametrize(
+    ("draw", "name"),
+    [
+        (lambda cs: P.draw_cspace(None), "cspace"),
+        (lambda cs: P.draw_field(_bowl(cs), None), "cspace"),
+        (lambda cs: P.draw_wavefront(np.where(cs.occupied, 1, 2), None), "cspace"),
+        (lambda cs: P.draw_basin_map(np.full(cs.occupied.shape, "reached"), "cs"), "cspace"),
+        (lambda cs: P.draw_occupied([[True]]), "cspace"),
+        (lambda cs: P.draw_workspace(None), "workspace"),
+        (lambda cs: P.draw_workspace(WS, arm=(35, 35)), "arm"),
+        (lambda cs: P.draw_obstacles([Circle((40, 55), 8)]), "workspace"),
+        (lambda cs: P.draw_arm(None, [1.0, 0.5]), "arm"),
+        (lambda cs: P.arm_xy("arm", [1.0, 0.5]), "arm"),
+        (lambda cs: P.draw_path_workspace(None, np.zeros((2, 2))), "arm"),
+        (lambda cs: P.animate_path(ARM, None, np.zeros((2, 2))), "workspace"),
+        (lambda cs: P.draw_cspace(cs, ax="axes"), "ax"),
+    ],
+)
+def test_wrong_kind_of_argument_is_a_type_error_naming_it(draw, name, cspace):
+    with pytest.raises(TypeError, match=rf"^{name} must be a "):
+        draw(cspace)
+
+
+def test_an_unknown_obstacle_shape_is_a_type_error():
+    class Blob:
+        pass
+
+    ws = Workspace()
+    object.__setattr__(ws, "obstacles", (Blob(),))
+    with pytest.raises(TypeError, match="Circle or a Rectangle"):
+        P.draw_obstacles(ws, ax=_ax())
+
+
+# --------------------------------------------------------------------------- markers, grey, bars
+
+
+def test_mark_configs_puts_each_marker_at_its_angles_in_degrees():
+    ax = _ax()
+    start, goal = np.radians([30.0, 400.0]), np.radians([-90.0, 180.0])
+    others = {"a": np.radians([359.0, 1.0]), "b": [2 * np.pi, 0.0]}
+    drawn = P.mark_configs(ax=ax, start=start, goal=goal, others=others)
+    assert [m.get_label() for m in drawn] == ["start", "goal", "a", "b"]
+    xy = [m.get_xydata()[0].tolist() for m in drawn]
+    np.testing.assert_allclose(xy, [[30, 40], [270, 180], [359, 1], [0, 0]], atol=1e-9)
+    assert drawn[0].get_color() == P.START_COLOR and drawn[0].get_marker() == "o"
+    assert drawn[1].get_color() == P.GOAL_COLOR and drawn[1].get_marker() == "*"
+    # a legend names them all
+    assert [t.get_text() for t in ax.legend().get_texts()] == ["start", "goal", "a", "b"]
+
+
+def test_mark_configs_on_a_surface_uses_the_height():
+    ax = _ax("3d")
+    (m,) = P.mark_configs(ax=ax, goal=[1.0, 2.0], height=lambda q: float(q.sum()) + 0.5)
+    xs, ys, zs = m.get_data_3d()
+    np.testing.assert_allclose([xs[0], ys[0], zs[0]], [np.degrees(1.0), np.degrees(2.0), 3.5])
+
+
+def test_mark_configs_rejects_a_path():
+    with pytest.raises(ValueError, match="start must be one finite configuration"):
+        P.mark_configs(ax=_ax(), start=np.zeros((3, 2)))
+
+
+def test_draw_occupied_is_the_occupied_cells_only(cspace):
+    ax = _ax()
+    (im,) = P.draw_occupied(cspace, ax=ax)
+    arr = im.get_array()
+    np.testing.assert_array_equal(arr.mask, ~cspace.occupied.T)
+    assert np.all(arr.compressed() == 1)
+    assert im.get_extent() == list(cspace.extent_deg)
+    assert im.cmap(im.norm(1))[:3] == pytest.approx((0.6, 0.6, 0.6))
+
+
+def test_draw_length_bars_heights_positions_and_missing():
+    lengths = {
+        "A": {"p": 10.0, "q": 20.0, "r": 30.0},
+        "B": {"p": None, "q": 5.0, "r": 6.0},
+    }
+    ax = _ax()
+    drawn = P.draw_length_bars(lengths, ax=ax, ylabel="path length (deg)")
+    bars = [a for a in drawn if isinstance(a, patches.Rectangle)]
+    texts = [a for a in drawn if not isinstance(a, patches.Rectangle)]
+    assert [b.get_height() for b in bars] == [10.0, 20.0, 5.0, 30.0, 6.0]  # planner by planner
+    centres = [b.get_x() + b.get_width() / 2 for b in bars]
+    # each group is centred on its tick: p left of the tick, q on it, r right of it
+    np.testing.assert_allclose(centres, [0 - 0.8 / 3, 0, 1, 0.8 / 3, 1 + 0.8 / 3])
+    assert len(texts) == 1 and texts[0].get_text() == "not reached"
+    assert texts[0].get_position()[0] == pytest.approx(1 - 0.8 / 3)
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["A", "B"]
+    assert ax.get_ylabel() == "path length (deg)" and ax.get_xlabel() == "set-up"
+    handles, labels = ax.get_legend_handles_labels()
+    assert labels == ["p", "q", "r"]
+
+
+def test_draw_length_bars_needs_the_same_planners_everywhere():
+    with pytest.raises(ValueError, match="same planners"):
+        P.draw_length_bars({"A": {"p": 1.0}, "B": {"q": 1.0}}, ax=_ax())
+    with pytest.raises(TypeError, match="lengths must be"):
+        P.draw_length_bars([1.0, 2.0], ax=_ax())
+
+
+# --------------------------------------------------------------------------- wave legend
+
+
+def test_wave_legend_stays_below_the_x_label_and_survives_a_marker_legend(cspace):
+    labels = np.where(cspace.occupied, 1, 2)
+    labels[:3, :3][~cspace.occupied[:3, :3]] = 0
+    for size in [(6, 5), (4, 3), (11, 4.8)]:
+        fig, ax = plt.subplots(figsize=size)
+        P.draw_wavefront(labels, cspace, ax=ax)
+        P.mark_configs(ax=ax, start=[1.0, 1.0], goal=[2.0, 2.0])
+        ax.legend(loc="upper right")
+        fig.canvas.draw()
+        legends = [a for a in ax.get_children() if isinstance(a, matplotlib.legend.Legend)]
+        texts = {t.get_text() for leg in legends for t in leg.get_texts()}
+        assert {"obstacle", "unreached (free)", "start", "goal"} <= texts
+        patch_legend = next(
+            leg for leg in legends if "obstacle" in {t.get_text() for t in leg.get_texts()}
+        )
+        renderer = fig.canvas.get_renderer()
+        box = patch_legend.get_window_extent(renderer)
+        label = ax.xaxis.label.get_window_extent(renderer)
+        assert box.y1 < label.y0, f"legend overlaps the x label at figsize {size}"
+        plt.close(fig)

@@ -1,0 +1,111 @@
+"""The course's colours, axis labels and the small helpers every drawer shares (private)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import matplotlib.pyplot as plt
+from matplotlib import colors, patches, transforms
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
+from matplotlib.legend import Legend
+
+from ..cspace import CSpace
+
+FREE_COLOR = "#440154"
+OCCUPIED_COLOR = "#fde725"
+CSPACE_CMAP = colors.ListedColormap([FREE_COLOR, OCCUPIED_COLOR], name="cspace")
+
+#: Wave-front map colours for the cells that carry no wave value.
+WAVE_OBSTACLE_COLOR = "#2b2b2b"
+WAVE_UNREACHED_COLOR = "#d9d9d9"
+
+#: Colours of a basin-of-success map, by outcome.
+BASIN_COLORS = {
+    "occupied": "0.25",
+    "reached": "#4daf4a",
+    "local_minimum": "#e41a1c",
+    "collision": "#ff7f00",
+    "max_iterations": "#984ea3",
+}
+START_COLOR = "tab:green"
+GOAL_COLOR = "tab:red"
+ARM_COLOR = "C0"
+PATH_COLOR = "#ff4f4f"
+
+ALPHA_LABEL = "alpha (deg)"
+BETA_LABEL = "beta (deg)"
+X_LABEL = "x (units)"
+Y_LABEL = "y (units)"
+
+
+def _need(name: str, value: Any, kind: type | tuple[type, ...]) -> Any:
+    """``value`` when it is a ``kind``, else a ``TypeError`` that names the argument.
+
+    >>> _need("cspace", None, CSpace)
+    Traceback (most recent call last):
+    ...
+    TypeError: cspace must be a CSpace, got None
+    """
+    if not isinstance(value, kind):
+        kinds = kind if isinstance(kind, tuple) else (kind,)
+        names = " or ".join(k.__name__ for k in kinds)
+        raise TypeError(f"{name} must be a {names}, got {value!r:.60}")
+    return value
+
+
+def _new_axes(
+    ax: Axes | None, *, projection: str | None = None, figsize: tuple[float, float] | None = None
+) -> Axes:
+    """``ax`` itself, or the axes of a new pyplot figure when ``ax`` is None."""
+    if ax is not None:
+        return _need("ax", ax, Axes)
+    fig = plt.figure(figsize=figsize)
+    return fig.add_subplot(projection=projection)
+
+
+def _patch_legend(ax: Axes, colours: dict[str, str], **placement) -> Artist:
+    """A small legend of colour patches, edged grey so light colours still show."""
+    handles = [patches.Patch(facecolor=c, edgecolor="0.5", label=n) for n, c in colours.items()]
+    return ax.legend(handles=handles, fontsize="small", borderaxespad=0.0, **placement)
+
+
+def _legend_below(ax: Axes, colours: dict[str, str]) -> Artist:
+    """A one-row patch legend under the axes, a fixed distance below the x label.
+
+    The offset is in points, so it clears the tick labels and the x label at any figure
+    size; the legend is kept as an artist, so a later ``ax.legend()`` adds a second legend
+    instead of replacing this one.
+    """
+    below = transforms.offset_copy(ax.transAxes, fig=ax.figure, y=-42, units="points")
+    handles = [patches.Patch(facecolor=c, edgecolor="0.5", label=n) for n, c in colours.items()]
+    leg = Legend(
+        ax,
+        handles,
+        list(colours),
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        bbox_transform=below,
+        ncols=len(colours),
+        fontsize="small",
+        borderaxespad=0.0,
+    )
+    ax.add_artist(leg)
+    return leg
+
+
+def _style_workspace_axes(ax: Axes) -> None:
+    ax.set_aspect("equal")
+    ax.set_xlabel(X_LABEL)
+    ax.set_ylabel(Y_LABEL)
+
+
+def _style_cspace_axes(ax: Axes, cspace: CSpace) -> None:
+    lo, hi = cspace.extent_deg[:2]
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    ticks = [0, 90, 180, 270, 360]
+    ax.set_xticks(ticks)
+    ax.set_yticks(ticks)
+    ax.set_xlabel(ALPHA_LABEL)
+    ax.set_ylabel(BETA_LABEL)
