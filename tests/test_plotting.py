@@ -434,3 +434,14 @@ def test_wave_legend_stays_below_the_x_label_and_survives_a_marker_legend(cspace
         label = ax.xaxis.label.get_window_extent(renderer)
         assert box.y1 < label.y0, f"legend overlaps the x label at figsize {size}"
         plt.close(fig)
+
+
+def test_workspace_legend_covers_no_part_of_the_room():
+    fig, ax = plt.subplots(figsize=(5, 5))
+    drawn = P.draw_workspace(WS, ax=ax, arm=ARM, start=(20, 70), goal=(100, 100))
+    fig.canvas.draw()
+    legend = drawn[-1]
+    assert isinstance(legend, matplotlib.legend.Legend)
+    box = legend.get_window_extent(fig.canvas.get_renderer())
+    room = ax.transData.transform([[0, 0], [100, 100]])  # display corners of the walls
+    assert box.x0 > room[1, 0] or box.y1 < room[0, 1] or box.y0 > room[1, 1]

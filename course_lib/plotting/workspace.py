@@ -99,7 +99,8 @@ def draw_workspace(
         Workspace points (e.g. the tip's start and goal), marked with a green circle and a
         red star.
     legend : bool
-        Add a small legend naming what was drawn.
+        Add a small legend naming what was drawn, outside the axes on the right (inside,
+        it would cover part of the room).
     **style
         Patch properties for the obstacles (see :func:`draw_obstacles`).
 
@@ -154,7 +155,12 @@ def draw_workspace(
     ax.set_ylim(ymin - my, ymax + my)
     _style_workspace_axes(ax)
     if legend and len(drawn) > 1:
-        drawn.append(ax.legend(loc="upper right", fontsize="small", framealpha=0.85))
+        # outside, to the right: inside the axes it would cover a corner of the room
+        drawn.append(
+            ax.legend(
+                loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", borderaxespad=0
+            )
+        )
     return drawn
 
 
