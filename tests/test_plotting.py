@@ -330,7 +330,7 @@ def test_draw_basin_map_colours_each_outcome():
     ],
 )
 def test_wrong_kind_of_argument_is_a_type_error_naming_it(draw, name, cspace):
-    with pytest.raises(TypeError, match=rf"^{name} must be a "):
+    with pytest.raises(TypeError, match=rf"^{name} must be an? "):
         draw(cspace)
 
 

@@ -10,6 +10,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.legend import Legend
 
+from .._validate import instance
 from ..cspace import CSpace
 
 FREE_COLOR = "#440154"
@@ -40,18 +41,14 @@ Y_LABEL = "y (units)"
 
 
 def _need(name: str, value: Any, kind: type | tuple[type, ...]) -> Any:
-    """``value`` when it is a ``kind``, else a ``TypeError`` that names the argument.
+    """``value`` when it is a ``kind``, else the library's ``TypeError`` naming the argument.
 
     >>> _need("cspace", None, CSpace)
     Traceback (most recent call last):
     ...
-    TypeError: cspace must be a CSpace, got None
+    TypeError: cspace must be a CSpace, got NoneType None
     """
-    if not isinstance(value, kind):
-        kinds = kind if isinstance(kind, tuple) else (kind,)
-        names = " or ".join(k.__name__ for k in kinds)
-        raise TypeError(f"{name} must be a {names}, got {value!r:.60}")
-    return value
+    return instance(name, value, kind)
 
 
 def _new_axes(
