@@ -445,3 +445,11 @@ def test_workspace_legend_covers_no_part_of_the_room():
     box = legend.get_window_extent(fig.canvas.get_renderer())
     room = ax.transData.transform([[0, 0], [100, 100]])  # display corners of the walls
     assert box.x0 > room[1, 0] or box.y1 < room[0, 1] or box.y0 > room[1, 1]
+
+
+def test_draw_occupied_over_a_zoomed_plot_keeps_its_limits_and_ticks(cspace):
+    ax = _ax()
+    ax.set(xlim=(100, 150), ylim=(40, 90), xticks=[100, 125, 150])
+    P.draw_occupied(cspace, ax=ax)
+    assert ax.get_xlim() == (100, 150) and ax.get_ylim() == (40, 90)
+    assert list(ax.get_xticks()) == [100, 125, 150]

@@ -292,6 +292,7 @@ def draw_occupied(
     >>> plt.close(fig)
     """
     _need("cspace", cspace, CSpace)
+    new = ax is None
     ax = _new_axes(ax)
     occ = cspace.occupied.T
     kw = {"interpolation": "nearest", "zorder": 2}
@@ -305,7 +306,8 @@ def draw_occupied(
         vmax=1,
         **kw,
     )
-    _style_cspace_axes(ax, cspace)
+    if new:  # an overlay leaves the limits and ticks of the plot below alone
+        _style_cspace_axes(ax, cspace)
     return [im]
 
 
