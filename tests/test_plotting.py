@@ -433,6 +433,10 @@ def test_wave_legend_stays_below_the_x_label_and_survives_a_marker_legend(cspace
         box = patch_legend.get_window_extent(renderer)
         label = ax.xaxis.label.get_window_extent(renderer)
         assert box.y1 < label.y0, f"legend overlaps the x label at figsize {size}"
+        # and it is drawn: not clipped away, inside what a tight savefig (inline backend) keeps
+        assert not patch_legend.get_clip_on()
+        tight = fig.get_tightbbox(renderer).transformed(fig.dpi_scale_trans)
+        assert tight.y0 <= box.y0 + 1e-6 and tight.x0 <= box.x0 and box.x1 <= tight.x1
         plt.close(fig)
 
 
@@ -453,3 +457,11 @@ def test_draw_occupied_over_a_zoomed_plot_keeps_its_limits_and_ticks(cspace):
     P.draw_occupied(cspace, ax=ax)
     assert ax.get_xlim() == (100, 150) and ax.get_ylim() == (40, 90)
     assert list(ax.get_xticks()) == [100, 125, 150]
+
+
+@pytest.mark.parametrize("alias", ["lw", "linewidth"])
+def test_path_drawers_take_line_property_aliases(alias):
+    path = np.radians([[10, 10], [50, 60]])
+    (line, *_) = P.draw_path(path, ax=_ax(), **{alias: 3.5})
+    (trace, *_) = P.draw_path_workspace(ARM, path, ax=_ax(), poses=0, **{alias: 3.5})
+    assert line.get_linewidth() == trace.get_linewidth() == 3.5

@@ -88,6 +88,7 @@ def _legend_below(ax: Axes, colours: dict[str, str]) -> Artist:
         borderaxespad=0.0,
     )
     ax.add_artist(leg)
+    leg.set_clip_on(False)  # add_artist clips to the axes, and the legend is outside them
     return leg
 
 

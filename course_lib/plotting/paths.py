@@ -6,7 +6,7 @@ from collections.abc import Mapping
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib import animation
+from matplotlib import animation, cbook
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
@@ -112,8 +112,7 @@ def draw_path(
     new = ax is None
     ax = _new_axes(ax)
     d = path_deg_for_plot(path)
-    kw = {"linewidth": 2.0}
-    kw.update(style)
+    kw = {"linewidth": 2.0, **cbook.normalize_kwargs(style, Line2D)}  # lw= as well as linewidth=
     (line,) = ax.plot(d[:, 0], d[:, 1], color=color, label=label, zorder=4, **kw)
     drawn: list[Artist] = [line]
     if markers and len(d):
@@ -193,8 +192,7 @@ def draw_path_workspace(
     if p.ndim != 2 or p.shape[1] != 2:
         raise ValueError(f"path must have shape (M, 2), got {p.shape}")
     _, tips = arm.forward(p[:, 0], p[:, 1])
-    kw = {"linewidth": 2.0}
-    kw.update(style)
+    kw = {"linewidth": 2.0, **cbook.normalize_kwargs(style, Line2D)}  # lw= as well as linewidth=
     (trace,) = ax.plot(tips[:, 0], tips[:, 1], color=color, label=label, zorder=4, **kw)
     drawn: list[Artist] = [trace]
     idx = _pose_indices(len(p), poses)
