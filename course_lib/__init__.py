@@ -1,8 +1,12 @@
 """course_lib: the helper library of the two-link arm motion-planning course.
 
 Angles are radians everywhere; ``alpha`` is link 1 from the +x axis and ``beta`` is link 2
-turned clockwise from link 1 (see ``shared/design/api.md`` and the README).
+turned clockwise from link 1 (see the README). Every public name, with its signature and
+summary, is listed in ``docs/api.md``, generated from the docstrings by
+``python -m course_lib._apidoc``.
 """
+
+from . import _backend
 
 from .cspace import CSpace, build_cspace
 from .descent import basin_map, descent_outcomes, gradient_descent
@@ -32,3 +36,7 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+# In a Jupyter kernel that MPLBACKEND=Agg (or another non-interactive backend) put on a backend
+# that shows nothing, show the figures inline (see course_lib/_backend.py).
+_backend.use_inline_in_kernel()
