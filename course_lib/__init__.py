@@ -7,7 +7,6 @@ summary, is listed in ``docs/api.md``, generated from the docstrings by
 """
 
 from . import _backend
-
 from .cspace import CSpace, build_cspace
 from .descent import basin_map, descent_outcomes, gradient_descent
 from .geometry import Circle, Rectangle, Workspace
