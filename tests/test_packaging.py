@@ -8,7 +8,8 @@ import re
 import subprocess
 import sys
 import zipfile
-from importlib.metadata import packages_distributions
+from functools import cache
+from importlib.metadata import distributions
 from pathlib import Path
 
 import nbformat
@@ -66,8 +67,29 @@ def _third_party(names: set[str], local: set[str]) -> set[str]:
     }
 
 
+@cache
+def _module_owners() -> dict[str, set[str]]:
+    """{top-level import name: distributions providing it}, from each distribution's files.
+
+    (importlib.metadata.packages_distributions on Python 3.10 reads only top_level.txt, which
+    wheels built by hatchling or meson do not have.)
+    """
+    owners: dict[str, set[str]] = {}
+    for dist in distributions():
+        tops = set((dist.read_text("top_level.txt") or "").split())
+        for f in dist.files or []:
+            top = f.parts[0]
+            if f.suffix == ".py" or len(f.parts) > 1:
+                tops.add(top.removesuffix(".py"))
+        for top in tops:
+            if top and not top.endswith((".dist-info", ".egg-info", ".data")) and top != "..":
+                owners.setdefault(top, set()).add(canonicalize_name(dist.metadata["Name"]))
+    return owners
+
+
 def _declared_dists(module: str) -> set[str]:
-    return {canonicalize_name(d) for d in packages_distributions().get(module, [])}
+    # A module not installed here (playwright in a minimal venv) is taken by its own name.
+    return _module_owners().get(module) or {canonicalize_name(module)}
 
 
 def _imports_of(folder: str) -> set[str]:
@@ -103,7 +125,8 @@ def test_every_import_of_the_tests_and_benchmarks_is_declared_runtime_or_test():
     imported = _imports_of("tests") | _imports_of("benchmarks")
     declared = _names(RUNTIME) | _names(TEST)
     # packaging comes with pip, pytest and jupyterlab; tomli is the Python 3.10 tomllib.
-    missing = {m for m in imported - {"packaging", "tomli"} if not _declared_dists(m) & declared}
+    others = imported - {"packaging", "tomli", "tomllib"}
+    missing = {m for m in others if not _declared_dists(m) & declared}
     assert not missing, f"imported but not declared: {sorted(missing)}"
 
 
