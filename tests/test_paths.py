@@ -1,0 +1,149 @@
+"""Joint lengths, tip travel, the any-arm dense check and the shortcut.
+
+The dense check is compared with the library's two-link ``first_collision`` (the points are
+meant to be the same) and with a loop; the shortcut with properties that must hold for any
+path and any re-check.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from course_lib import scenarios
+from course_lib.arm3 import ARM3, GOAL3, START3
+from course_lib.paths import (
+    collision_test,
+    dense_first_collision,
+    joint_length,
+    segments_clear,
+    shortcut,
+    tip_travel,
+)
+from course_lib.wavefront import first_collision, wavefront_path
+
+TWO_PI = 2 * math.pi
+
+
+def loop_length(path):
+    total = 0.0
+    for a, b in zip(path, path[1:]):
+        d = [((y - x + math.pi) % TWO_PI) - math.pi for x, y in zip(a, b)]
+        total += math.sqrt(sum(v * v for v in d))
+    return total
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(1, 30), st.integers(1, 3), st.integers(0, 10**6))
+def test_joint_length_is_the_sum_of_wrapped_steps(m, d, seed):
+    path = np.random.default_rng(seed).uniform(0, TWO_PI, size=(m, d))
+    assert joint_length(path) == pytest.approx(loop_length(path.tolist()), abs=1e-9)
+
+
+def test_joint_length_across_the_seam():
+    assert joint_length([[TWO_PI - 0.1, 0.0], [0.1, 0.0]]) == pytest.approx(0.2)
+    assert joint_length([[1.0, 2.0]]) == 0.0
+
+
+def test_tip_travel_two_and_three_links():
+    s = scenarios.PATH_1
+    path = wavefront_path(s.cspace(), s.start_q(), s.goal_q()).path
+    tips = [s.arm.forward(a, b)[1] for a, b in path]
+    want = sum(math.dist(p, q) for p, q in zip(tips, tips[1:]))
+    assert tip_travel(s.arm, path) == pytest.approx(want)
+    path3 = np.linspace(START3, GOAL3, 9)
+    tips3 = [ARM3.forward(q)[2] for q in path3]
+    assert tip_travel(ARM3, path3) == pytest.approx(
+        sum(math.dist(p, q) for p, q in zip(tips3, tips3[1:]))
+    )
+    with pytest.raises(ValueError, match="arm"):
+        tip_travel("arm", path)
+
+
+def random_paths(rng, count):
+    for _ in range(count):
+        m = int(rng.integers(1, 8))
+        yield np.cumsum(rng.normal(scale=0.6, size=(m, 2)), axis=0) + rng.uniform(0, TWO_PI, 2)
+
+
+@pytest.mark.parametrize("step", [0.25, 1.0, 7.0])
+def test_dense_check_agrees_with_first_collision(step):
+    rng = np.random.default_rng(5)
+    hits = 0
+    for name in ("PATH_1", "PATH_2"):
+        s = scenarios.ALL[name]
+        test = collision_test(s.arm, s.workspace)
+        for path in random_paths(rng, 60):
+            want = first_collision(s.arm, s.workspace, path, max_step_deg=step)
+            assert dense_first_collision(test, path, max_step_deg=step) == want
+            hits += want is not None
+    assert 0 < hits < 120
+
+
+def test_segments_clear_agrees_with_a_loop_for_three_links():
+    rng = np.random.default_rng(9)
+    test = collision_test(ARM3, scenarios.WORKSPACE)
+    p = rng.uniform(0, TWO_PI, size=(40, 3))
+    q = p + rng.normal(scale=0.3, size=(40, 3))
+    got = segments_clear(test, p, q, max_step_deg=1.0)
+    for e in range(40):
+        d = (q[e] - p[e] + math.pi) % TWO_PI - math.pi
+        k = max(1, math.ceil(np.max(np.abs(d)) / math.radians(1.0)))
+        pts = np.array([p[e] + t / k * d for t in range(k + 1)])
+        assert got[e] == (not test(pts).any())
+    assert 0 < got.sum() < 40
+
+
+def test_dense_check_limits():
+    test = collision_test(ARM3, scenarios.WORKSPACE)
+    with pytest.raises(ValueError, match="max_step_deg"):
+        dense_first_collision(test, [START3, GOAL3], max_step_deg=0)
+    with pytest.raises(ValueError, match="would test"):
+        dense_first_collision(test, [START3, GOAL3], max_step_deg=1e-6)
+    with pytest.raises(ValueError, match="path"):
+        dense_first_collision(test, np.zeros((0, 3)))
+    with pytest.raises(ValueError, match="same shape"):
+        segments_clear(test, np.zeros((2, 3)), np.zeros((3, 3)))
+
+
+def test_shortcut_with_everything_free_is_one_segment():
+    path = np.random.default_rng(1).uniform(0, 6, size=(12, 2))
+    out = shortcut(path, lambda seg: None)
+    np.testing.assert_array_equal(out, path[[0, -1]])
+
+
+def test_shortcut_keeps_the_original_step_when_nothing_else_is_free():
+    path = np.arange(20, dtype=float).reshape(10, 2)
+
+    def only_steps(seg):  # free only between neighbours of the original path
+        return None if abs(seg[1, 0] - seg[0, 0]) <= 2.0 else 0
+
+    np.testing.assert_array_equal(shortcut(path, only_steps), path)
+
+
+def test_shortcut_takes_the_furthest_free_point():
+    path = np.column_stack([np.arange(10.0), np.zeros(10)])
+
+    def wall(seg):  # a segment may not span more than 3 steps
+        return None if seg[1, 0] - seg[0, 0] <= 3 else 0
+
+    np.testing.assert_array_equal(shortcut(path, wall)[:, 0], [0, 3, 6, 9])
+
+
+@pytest.mark.parametrize("name", ["PATH_1", "PATH_2", "PATH_3", "LOCAL_MINIMUM"])
+def test_shortcut_on_the_course_set_ups(name):
+    s = scenarios.ALL[name]
+    path = wavefront_path(s.cspace(), s.start_q(), s.goal_q()).path
+    check = partial(first_collision, s.arm, s.workspace)
+    assert check(path) is None
+    short = shortcut(path, check)
+    assert check(short) is None
+    assert joint_length(short) <= joint_length(path) + 1e-12
+    np.testing.assert_array_equal(short[[0, -1]], path[[0, -1]])
+    rows = [int(np.flatnonzero((path == q).all(axis=1))[0]) for q in short]
+    assert rows == sorted(rows)  # a subsequence, in order
