@@ -1,6 +1,6 @@
 """Exercise checks: tell a student at once whether an answer is right and, if not, what is wrong.
 
-Every exercise of notebooks 01-07 is a code cell in which the student writes one function,
+Every exercise of notebooks 01-08 is a code cell in which the student writes one function,
 followed by a check cell that hands that function (not its result) to the matching check::
 
     from course_lib import checks
@@ -91,6 +91,7 @@ from .nb07_comparing_planners import (
     check_path_length_joint,
     check_path_length_workspace,
 )
+from .nb08_beyond import check_edge_free, check_relax, check_shortcut_step
 
 __all__ = [
     "CheckResult",
@@ -120,6 +121,9 @@ __all__ = [
     "check_path_length_joint",
     "check_path_length_workspace",
     "check_better_planner",
+    "check_shortcut_step",
+    "check_edge_free",
+    "check_relax",
 ]
 
 #: The exercises of each notebook, easy to hard; ``check_<name>`` checks exercise ``name``.
@@ -131,4 +135,5 @@ EXERCISES: dict[str, tuple[str, ...]] = {
     "05_local_minima": ("grid_local_minima", "find_trap"),
     "06_wavefront": ("hand_wave", "label_wavefront", "descend_wave"),
     "07_comparing_planners": ("path_length_joint", "path_length_workspace", "better_planner"),
+    "08_beyond_the_grid": ("shortcut_step", "edge_free", "relax"),
 }
