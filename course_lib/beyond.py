@@ -39,12 +39,49 @@ __all__ = [
     "roadmap_table",
     "format_table",
     "best_time",
+    "LENGTH_COLUMNS",
+    "GROWTH_COLUMNS",
+    "ROADMAP_COLUMNS",
 ]
 
 #: The set-ups of the comparison: the three of the course notes and the trapped one.
 SETUPS: tuple[str, ...] = ("PATH_1", "PATH_2", "PATH_3", "LOCAL_MINIMUM")
 
 Row = dict[str, Any]
+
+#: Columns of :func:`length_table` for :func:`format_table`: (key, heading, format).
+LENGTH_COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("setup", "set-up", "s"),
+    ("planner", "planner", "s"),
+    ("status", "status", "s"),
+    ("joint_deg", "joint (deg)", ".1f"),
+    ("joint_deg_short", "shortened", ".1f"),
+    ("tip", "tip (units)", ".1f"),
+    ("tip_short", "shortened", ".1f"),
+    ("clear", "dense check clear", ""),
+)
+
+#: Columns of :func:`growth_table`.
+GROWTH_COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("joints", "joints", "d"),
+    ("resolution_deg", "grid (deg)", "g"),
+    ("cells", "cells", ",d"),
+    ("mib", "MiB", ".2f"),
+    ("build_ms", "build (ms)", ".1f"),
+)
+
+#: Columns of :func:`roadmap_table`.
+ROADMAP_COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("setup", "set-up", "s"),
+    ("joints", "joints", "d"),
+    ("reached", "reached /20", "d"),
+    ("joint_deg", "joint (deg)", ".1f"),
+    ("joint_deg_short", "shortened", ".1f"),
+    ("tip", "tip (units)", ".1f"),
+    ("tip_short", "shortened", ".1f"),
+    ("ms", "time (ms)", ".0f"),
+    ("all_clear", "all clear", ""),
+)
 
 
 def _plain(s: scenarios.Scenario) -> PlanResult:
