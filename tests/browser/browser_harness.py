@@ -251,12 +251,14 @@ class LabServer:
         return "\n".join(lines[-n:])
 
 
-def start_lab(home: Path, root: Path) -> LabServer:
+def start_lab(home: Path, root: Path, *, notebook7: bool = False) -> LabServer:
     """Start JupyterLab on a free port with a random token; return once /api/status answers.
 
     Its config, runtime and data dirs live in ``home``; the kernel it starts is
     ``sys.executable``; settings overrides (no news, every cell rendered) come from
-    ``overrides.json`` beside this file, through ``--LabApp.app_settings_dir``.
+    ``overrides.json`` beside this file, through ``--LabApp.app_settings_dir``. With
+    ``notebook7=True`` the server is Notebook 7 (``jupyter notebook``) instead, with the
+    same options.
     """
     t0 = time.monotonic()
     env = isolated_env(home)
@@ -274,20 +276,25 @@ def start_lab(home: Path, root: Path) -> LabServer:
 
     port, token = free_port(), secrets.token_hex(24)
     log = home / "jupyterlab.log"
+    app = "JupyterNotebookApp" if notebook7 else "LabApp"
     cmd = [
-        sys.executable, "-m", "jupyterlab",
+        sys.executable, "-m", "notebook" if notebook7 else "jupyterlab",
         "--allow-root", "--no-browser",
         "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}",
         "--ServerApp.port_retries=0",
         f"--IdentityProvider.token={token}",
         f"--ServerApp.root_dir={root}",
         "--ServerApp.open_browser=False",
-        f"--LabApp.app_settings_dir={settings_dir}",
-        "--LabApp.expose_app_in_browser=True",
-        "--LabApp.news_url=None",
-        "--LabApp.check_for_updates_class=jupyterlab.handlers.announcements.NeverCheckForUpdate",
-        "--LabApp.extension_manager=readonly",
+        f"--{app}.app_settings_dir={settings_dir}",
+        f"--{app}.expose_app_in_browser=True",
     ]  # fmt: skip
+    if not notebook7:
+        cmd += [
+            "--LabApp.news_url=None",
+            "--LabApp.check_for_updates_class="
+            "jupyterlab.handlers.announcements.NeverCheckForUpdate",
+            "--LabApp.extension_manager=readonly",
+        ]
     with open(log, "wb") as out:
         proc = subprocess.Popen(
             cmd, env=env, cwd=root, stdin=subprocess.DEVNULL, stdout=out,
@@ -670,3 +677,64 @@ def format_problems(report: NotebookReport) -> str:
     lines = [f"{report.name}: {len(report.problems)} problem(s) a student would see:"]
     lines += [f"  - {p}" for p in report.problems]
     return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- outside pytest
+class Session:
+    """JupyterLab, Chromium and Playwright for a script (the browser benchmarks), stopped
+    by their process groups on exit, as the fixtures in ``conftest.py`` do::
+
+        with Session() as s:
+            page = s.new_page()
+            ...
+    """
+
+    def __init__(self, executable: str | None = None, *, notebook7: bool = False) -> None:
+        import tempfile
+
+        self.executable = (
+            executable or os.environ.get("COURSE_CHROMIUM") or shutil.which("chromium")
+        )
+        if self.executable is None:
+            raise RuntimeError("Chromium not found on PATH (apt-get install -y chromium)")
+        self.home = Path(tempfile.mkdtemp(prefix="course-browser-"))
+        (self.home / "root").mkdir()
+        self.notebook7 = notebook7
+        self.server: LabServer | None = None
+        self.chromium: Chromium | None = None
+        self._pw = None
+        self._browser = None
+
+    def __enter__(self) -> Session:
+        from playwright.sync_api import sync_playwright
+
+        try:
+            self.server = start_lab(self.home, self.home / "root", notebook7=self.notebook7)
+            self.chromium = start_chromium(self.executable, self.home)
+            self._pw = sync_playwright().start()
+            self._browser = self._pw.chromium.connect_over_cdp(self.chromium.cdp_url)
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
+        return self
+
+    def new_page(self, width: int = 1280, height: int = 1000):
+        context = self._browser.new_context(viewport={"width": width, "height": height})
+        page = context.new_page()
+        page.set_default_timeout(30_000)
+        return page
+
+    def __exit__(self, *exc) -> None:
+        try:
+            if self._browser is not None:
+                self._browser.close()
+            if self._pw is not None:
+                self._pw.stop()
+        finally:
+            if self.chromium is not None:
+                stop_group(self.chromium.proc, grace=5)
+            if self.server is not None:
+                stop_group(self.server.proc)
+            kill_leftovers(str(self.home))
+            if os.environ.get("COURSE_BROWSER_KEEP_TMP") != "1":
+                shutil.rmtree(self.home, ignore_errors=True)

@@ -1,0 +1,277 @@
+"""Explorers in the browser: key press to painted figure in Chromium, and the kernel's time.
+
+A notebook made here shows every explorer (built with the notebooks' defaults, so at the
+notebooks' grid) and a *floor*: a trivial explorer on the same ``Explorer`` base whose
+callback moves one small dot on a blank figure of the largest explorers' pixel size, so it
+sends a nearly blank PNG of the same size through the same widget path. JupyterLab and
+headless Chromium are started by the browser tests' harness (``tests/browser``).
+
+For each measured slider the slider's handle is focused and ArrowRight (ArrowLeft at the
+maximum) pressed, ``CHANGES`` times, one change at a time. In the page, a capturing
+``keydown`` listener notes the time of the key press; a ``MutationObserver`` on the cell's
+output sees the new figure arrive, waits for it to decode and for two animation frames
+(the second runs after the frame that shows it was painted) and notes the time again. In
+the kernel every ``update`` of the explorer is timed (``perf_counter``, the whole update:
+computation, drawing, PNG encoding and handing the image to the widget) and written to a
+log file beside the notebook. p50 and p90 of both, per slider; the floor in the same run
+is what makes runs on a busy machine comparable.
+
+    python benchmarks/run.py widgets_browser
+    python benchmarks/bench_widgets_browser.py [CHANGES]
+
+Bounds (issue 13): every explorer's p90 paint time at most ``FLOOR_MARGIN_S`` above the
+floor's p90, and at most ``KERNEL_GOAL_S`` in the kernel per change (p50).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from _timing import Row
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "tests" / "browser"))
+
+import browser_harness as bh  # noqa: E402
+
+CHANGES = 24
+FLOOR_MARGIN_S = 0.050
+KERNEL_GOAL_S = 0.030
+LOG = "bench_kernel.jsonl"
+
+_SETUP = f"""\
+import json, time
+import ipywidgets as W
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from course_lib import widgets
+
+LOG = open({LOG!r}, "a", buffering=1)
+
+
+def timed(w, name):
+    update = w.update
+
+    def timed_update(*args, **kwargs):
+        t0 = time.perf_counter()
+        update(*args, **kwargs)
+        LOG.write(json.dumps({{"name": name, "s": time.perf_counter() - t0}}) + "\\n")
+
+    w.update = timed_update
+    return w
+
+
+class Floor(widgets.Explorer):
+    def __init__(self):
+        fig = Figure(figsize=(10.5, 4.6), dpi=widgets.DPI)
+        FigureCanvasAgg(fig)
+        ax = fig.add_axes((0, 0, 1, 1))
+        ax.set_axis_off()
+        ax.set(xlim=(0, 100), ylim=(0, 1))
+        (self.dot,) = ax.plot([50], [0.5], ".", color="0.5")
+        slider = W.FloatSlider(value=50, min=0, max=100, step=1, description="floor",
+                               continuous_update=False)
+        super().__init__({{"floor": slider}}, fig, dynamic=[self.dot])
+        self.update()
+
+    def _compute(self):
+        self.dot.set_data([self.value("floor")], [0.5])
+        return "floor"
+"""
+
+#: (cell name, builder expression, slider description, label in the table)
+EXPLORERS = [
+    ("floor", "Floor()", "floor", "floor (blank PNG, same size)"),
+    ("arm", "widgets.arm_explorer()", "alpha (deg)", "arm (01): alpha"),
+    ("cspace", "widgets.cspace_explorer()", "radius", "C-space (02): radius"),
+    ("cspace_pose", "widgets.cspace_explorer()", "pose alpha (deg)", "C-space (02): pose alpha"),
+    ("field", "widgets.field_explorer()", "eta", "field (03): eta"),
+    ("descent", "widgets.descent_explorer()", "start x", "descent (04): start x"),
+    ("wavefront", "widgets.wavefront_explorer()", "goal x", "wave-front (06): goal x"),
+]
+
+# In the page: time from a key press to the next figure painted in cell ``index``.
+_WATCH_JS = """([index]) => {
+  const cell = document.querySelectorAll('.jp-NotebookPanel .jp-Notebook .jp-Cell')[index];
+  const area = cell.querySelector('.jp-Cell-outputArea');
+  if (window.__benchObserver) window.__benchObserver.disconnect();
+  const rec = {t0: null, times: [], last: null};
+  window.__bench = rec;
+  if (!window.__benchKeys) {
+    window.__benchKeys = true;
+    document.addEventListener('keydown', () => { window.__bench.t0 = performance.now(); }, true);
+  }
+  const figure = () => {
+    const imgs = [...area.querySelectorAll('img')].filter(e => !e.closest('.widget-slider'));
+    return imgs.length ? imgs[imgs.length - 1] : null;
+  };
+  const first = figure();
+  rec.last = first ? first.src : null;
+  const check = () => {
+    const img = figure();
+    if (!img || img.src === rec.last) return;
+    rec.last = img.src;
+    if (rec.t0 === null) return;
+    const t0 = rec.t0;
+    rec.t0 = null;
+    const done = () => requestAnimationFrame(() => requestAnimationFrame(
+      () => rec.times.push(performance.now() - t0)));
+    img.decode().then(done, done);
+  };
+  window.__benchObserver = new MutationObserver(check);
+  window.__benchObserver.observe(area, {subtree: true, childList: true, attributes: true,
+                                        attributeFilter: ['src']});
+  return rec.last !== null;
+}"""
+
+
+def _notebook() -> dict:
+    cells = [{"cell_type": "code", "source": _SETUP, "metadata": {}, "outputs": []}]
+    for name, build, _, _ in EXPLORERS:
+        src = f"timed({build}, {name!r})"
+        cells.append({"cell_type": "code", "source": src, "metadata": {}, "outputs": []})
+    for c in cells:
+        c["execution_count"] = None
+    return {
+        "cells": cells,
+        "metadata": {"kernelspec": dict(bh.KERNELSPEC)},
+        "nbformat": 4,
+        "nbformat_minor": 5,
+    }
+
+
+def _handle(page, index: int, description: str):
+    cell = page.locator(".jp-NotebookPanel .jp-Notebook .jp-Cell").nth(index)
+    slider = cell.locator(".widget-slider").filter(
+        has=page.locator(".widget-label", has_text=description)
+    )
+    labels = [t.strip() for t in slider.locator(".widget-label").all_inner_texts()]
+    k = labels.index(description)
+    return slider.nth(k).locator(".noUi-handle")
+
+
+def _measure(page, index: int, description: str, changes: int) -> tuple[list[float], int]:
+    handle = _handle(page, index, description)
+    handle.scroll_into_view_if_needed()
+    if not page.evaluate(_WATCH_JS, [index]):
+        raise RuntimeError(f"cell {index}: no figure to watch")
+    handle.focus()
+    missed = 0
+    for _ in range(changes):
+        at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
+        n = page.evaluate("() => window.__bench.times.length")
+        page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+        deadline = time.monotonic() + 15
+        while page.evaluate("() => window.__bench.times.length") == n:
+            if time.monotonic() > deadline:
+                missed += 1
+                page.evaluate("() => { window.__bench.t0 = null; }")
+                break
+            page.wait_for_timeout(5)
+        page.wait_for_timeout(60)  # let the kernel finish the change before the next
+    return [t / 1e3 for t in page.evaluate("() => window.__bench.times")], missed
+
+
+def _kernel_times(path: Path) -> dict[str, list[float]]:
+    out: dict[str, list[float]] = {}
+    if path.exists():
+        for line in path.read_text().splitlines():
+            rec = json.loads(line)
+            out.setdefault(rec["name"], []).append(rec["s"])
+    return out
+
+
+def measure(changes: int = CHANGES) -> list[dict]:
+    """One run: the rows as dicts of p50/p90 (seconds) for paint and kernel."""
+    results = []
+    with bh.Session() as s:
+        rel = "bench/widgets_bench.ipynb"
+        nb = _notebook()
+        dest = s.server.root / rel
+        dest.parent.mkdir(parents=True)
+        dest.write_text(json.dumps(nb))
+        page = s.new_page()
+        bh.open_notebook(page, s.server, rel, len(nb["cells"]))
+        cells = bh.run_all(page, nb, bh.RUN_TIMEOUT)
+        problems = bh.output_problems(nb, cells)
+        if problems:
+            raise RuntimeError("\n".join(problems))
+        log = dest.parent / LOG
+        page.wait_for_timeout(1000)
+        for k, (name, _, description, label) in enumerate(EXPLORERS):
+            before = len(_kernel_times(log).get(name, []))
+            paint, missed = _measure(page, k + 1, description, changes)
+            page.wait_for_timeout(300)
+            kernel = _kernel_times(log).get(name, [])[before:]
+            results.append(
+                {
+                    "name": name,
+                    "label": label,
+                    "paint": paint,
+                    "kernel": kernel,
+                    "missed": missed,
+                }
+            )
+        s.server.shutdown_kernels()
+    return results
+
+
+def _p(xs: list[float], q: float) -> float:
+    return float(np.percentile(xs, q)) if xs else float("nan")
+
+
+def table(results: list[dict]) -> str:
+    floor = next(r for r in results if r["name"] == "floor")
+    f90 = _p(floor["paint"], 90)
+    lines = [
+        "| explorer: slider | n | paint p50 / p90 (ms) | p90 above floor (ms) "
+        "| kernel p50 / p90 (ms) | verdict |",
+        "| --- | ---: | ---: | ---: | ---: | --- |",
+    ]
+    for r in results:
+        p50, p90 = _p(r["paint"], 50), _p(r["paint"], 90)
+        k50, k90 = _p(r["kernel"], 50), _p(r["kernel"], 90)
+        above = p90 - f90
+        ok = r["name"] == "floor" or (above <= FLOOR_MARGIN_S and k50 <= KERNEL_GOAL_S)
+        miss = f", {r['missed']} missed" if r["missed"] else ""
+        lines.append(
+            f"| {r['label']} | {len(r['paint'])}{miss} | {p50 * 1e3:.0f} / {p90 * 1e3:.0f} "
+            f"| {above * 1e3:+.0f} | {k50 * 1e3:.1f} / {k90 * 1e3:.1f} "
+            f"| {'' if r['name'] == 'floor' else ('ok' if ok else 'SLOW')} |"
+        )
+    return "\n".join(lines)
+
+
+def run() -> tuple[str, list[Row]]:
+    title = "Explorers in Chromium: key press to painted figure (p50), floor in the same run"
+    try:
+        results = measure(int(os.environ.get("COURSE_BENCH_CHANGES", CHANGES)))
+    except (RuntimeError, ImportError) as exc:
+        return f"{title}: not run ({exc})", []
+    print(table(results))
+    floor = next(r for r in results if r["name"] == "floor")
+    rows = []
+    for r in results:
+        rows.append(
+            Row(
+                r["label"],
+                _p(r["paint"], 50),
+                "floor",
+                _p(floor["paint"], 50),
+                f"p90 {_p(r['paint'], 90) * 1e3:.0f} ms "
+                f"(floor {_p(floor['paint'], 90) * 1e3:.0f}); "
+                f"kernel p50 {_p(r['kernel'], 50) * 1e3:.1f} ms",
+            )
+        )
+    return title, rows
+
+
+if __name__ == "__main__":
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else CHANGES
+    print(table(measure(n)))
