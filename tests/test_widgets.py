@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import base64
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -11,6 +9,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from ipywidgets import FloatSlider as W_FloatSlider  # noqa: E402
 
 from course_lib import Arm, Circle, build_cspace, scenarios, widgets  # noqa: E402
 from course_lib.wavefront import wavefront  # noqa: E402
@@ -28,9 +27,8 @@ def _no_pyplot_figures():
 
 
 def _png(w: widgets.Explorer) -> bytes:
-    (out,) = w.out.outputs
-    assert out["output_type"] == "display_data"
-    data = base64.b64decode(out["data"]["image/png"])
+    assert w.out.format == "png"
+    data = bytes(w.out.value)
     assert data.startswith(b"\x89PNG")
     return data
 
@@ -177,7 +175,7 @@ def test_cspace_explorer_image_is_the_cspace_of_the_controls():
     )
     np.testing.assert_array_equal(np.asarray(w.image.get_array()), cs.occupied.T)
     assert tuple(w.image.get_extent()) == cs.extent_deg
-    disc = w.obstacle_artists[w.circle_index]
+    disc = w.obstacle_artists[w.value("obstacle")]
     assert disc.center == (w.controls["obstacle_x"].value, w.controls["obstacle_y"].value)
     assert disc.radius == 10.0
     assert w.message.startswith("C-space 90 x 90 at 4 deg")
@@ -352,7 +350,7 @@ def _cut_off_start(w) -> tuple[float, float, str] | None:
     """A workspace start (slider grid) whose pose is free but never reached by the wave."""
     cs = w.cs
     goal = np.array(SC.goal_q())
-    grid = wavefront(cs, goal, False)
+    grid = wavefront(cs, goal, wrap=False)
     xmin, xmax, ymin, ymax = cs.workspace.bounds
     for elbow in ("up", "down"):
         for x in np.arange(xmin, xmax + 1, 2.0):
@@ -396,3 +394,246 @@ def test_wavefront_explorer_wrap_and_corner_cutting():
     np.testing.assert_array_equal(np.asarray(w.wave_image.get_array()), grid_before)
     assert len(w.result.path) == plain
     assert "grid steps" in w.message
+
+
+# --------------------------------------------------------------------------- issue 10
+
+
+@pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
+def test_a_slider_set_to_nan_is_never_ok(build):
+    """A NaN control gives a sentence naming it, never ``ok`` ("Tip at (nan, nan)")."""
+    w = build()
+    for c in w.controls.values():
+        if not isinstance(c, W_FloatSlider):
+            continue
+        good = c.value
+        c.value = float("nan")
+        _problem(w, "not a number", c.description)
+        c.value = good
+        _healthy(w)
+
+
+def _out_of_reach(sc: scenarios.Scenario) -> scenarios.Scenario:
+    far = (sc.workspace.bounds[1], sc.workspace.bounds[3])  # the top-right corner
+    assert np.hypot(far[0] - sc.arm.base[0], far[1] - sc.arm.base[1]) > sum(sc.arm.reach[1:])
+    return sc.with_(start=far, goal=far)
+
+
+@pytest.mark.parametrize("build", BUILDERS[1:], ids=lambda b: b.__name__)
+def test_an_unreachable_scenario_gives_a_sentence_not_an_exception(build):
+    w = build(_out_of_reach(SC))
+    assert not w.message.startswith("Unexpected"), w.message
+    _png(w)
+    if build in (widgets.field_explorer, widgets.descent_explorer, widgets.wavefront_explorer):
+        _problem(w, "reach")
+    else:
+        _healthy(w)  # the C-space needs no start
+
+
+# --------------------------------------------------------------------------- the mouse
+
+
+def _red_centroid(png: bytes) -> tuple[float, float]:
+    import io
+
+    import PIL.Image
+
+    img = np.asarray(PIL.Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+    red = (img[..., 0] > 200) & (img[..., 1] < 40) & (img[..., 2] < 40)
+    assert red.sum() > 10
+    rows, cols = np.nonzero(red)
+    return cols.mean() + 0.5, rows.mean() + 0.5  # pixel centres, from the top-left
+
+
+@pytest.mark.parametrize("point", [(30.0, 300.0), (200.0, 100.0), (355.0, 5.0)])
+def test_pixel_to_data_finds_a_marker_drawn_at_a_data_point(point):
+    """Independent of the transforms: find a red dot in the PNG and map its pixel back."""
+    w = widgets.cspace_explorer()
+    (dot,) = w.ax_cs.plot([point[0]], [point[1]], "s", color=(1, 0, 0), markersize=6)
+    w.animate(dot)
+    w.render()
+    px, py = _red_centroid(_png(w))
+    ax, x, y = widgets.pixel_to_data(w.fig, px, py)
+    assert ax is w.ax_cs
+    deg_per_pixel = 360.0 / w.ax_cs.bbox.width
+    assert abs(x - point[0]) <= 1.5 * deg_per_pixel
+    assert abs(y - point[1]) <= 1.5 * deg_per_pixel
+    assert widgets.pixel_to_data(w.fig, 1, 1) is None  # the figure's corner: no axes
+
+
+def test_cspace_click_puts_the_arm_there():
+    w = widgets.cspace_explorer()
+    w.click(w.ax_cs, 120.3, 45.6)
+    _healthy(w)
+    assert w.value("alpha_deg") == pytest.approx(120.3, abs=0.01)
+    assert w.value("beta_deg") == pytest.approx(45.6, abs=0.01)
+    assert "pose (120, 46) deg" in w.message
+    np.testing.assert_allclose(
+        _xy(w.arm_line), [SC.arm.base, *SC.arm.forward(*np.radians([120.3, 45.6]))], atol=1e-6
+    )
+    q = np.radians([120.3, 45.6])
+    assert ("free" in w.message) == bool(w.cs.is_free(q))
+
+
+def test_cspace_drag_moves_and_resizes_the_disc_and_the_cspace_follows():
+    w = widgets.cspace_explorer()
+    _set(w, resolution_deg=4.0)
+    (disc,) = SC.workspace.obstacles
+    before = np.asarray(w.image.get_array()).copy()
+    cx, cy = disc.center
+    w.drag(w.ax_ws, [(cx, cy), (cx + 5, cy + 2), (cx + 10, cy + 5)])
+    _healthy(w)
+    (moved,) = w.scenario.workspace.obstacles
+    assert moved.center == pytest.approx((cx + 10, cy + 5)) and moved.radius == disc.radius
+    # its edge: press on the rim, release 4 further out
+    w.drag(w.ax_ws, [(cx + 10 + disc.radius, cy + 5), (cx + 14 + disc.radius, cy + 5)])
+    (grown,) = w.scenario.workspace.obstacles
+    assert grown.center == moved.center and grown.radius == pytest.approx(disc.radius + 4)
+    expect = build_cspace(w.scenario.arm, w.scenario.workspace, resolution_deg=4.0)
+    np.testing.assert_array_equal(np.asarray(w.image.get_array()), expect.occupied.T)
+    assert not np.array_equal(before, expect.occupied.T)
+
+
+def test_cspace_any_workspace_add_edit_remove_and_read_back():
+    from course_lib import Rectangle
+
+    w = widgets.cspace_explorer()
+    _set(w, resolution_deg=4.0)
+    w.add("rectangle")
+    assert w.value("obstacle") == 1
+    assert w.controls["radius"].layout.display == "none"
+    _set(w, obstacle_x=70.0, obstacle_y=40.0, width=10.0, height=6.0)
+    _healthy(w)
+    rect = w.scenario.workspace.obstacles[1]
+    assert (rect.xmin, rect.xmax, rect.ymin, rect.ymax) == (65.0, 75.0, 37.0, 43.0)
+    # drag its right edge from x = 75 to x = 80, its top-left corner to (60, 50)
+    w.drag(w.ax_ws, [(75.0, 40.0), (80.0, 40.0)])
+    w.drag(w.ax_ws, [(65.0, 43.0), (60.0, 50.0)])
+    rect = w.scenario.workspace.obstacles[1]
+    assert (rect.xmin, rect.xmax, rect.ymin, rect.ymax) == pytest.approx((60, 80, 37, 50))
+    sc = w.scenario
+    assert isinstance(sc, scenarios.Scenario) and isinstance(rect, Rectangle)
+    expect = build_cspace(sc.arm, sc.workspace, resolution_deg=4.0)
+    np.testing.assert_array_equal(np.asarray(w.image.get_array()), expect.occupied.T)
+    # the first obstacle is still editable by choosing it
+    _set(w, obstacle=0)
+    assert w.value("radius") == SC.workspace.obstacles[0].radius
+    _set(w, radius=3.0)
+    assert w.scenario.workspace.obstacles[0].radius == 3.0
+    assert w.scenario.workspace.obstacles[1] == rect
+    w.remove()
+    w.remove()
+    _healthy(w)
+    assert w.scenario.workspace.obstacles == ()
+    _set(w, radius=9.0, obstacle_x=30.0)  # no obstacle: nothing is added silently
+    assert w.scenario.workspace.obstacles == ()
+    assert not w.cs.occupied.all() and "0 obstacles" in w.message
+    w.add("circle")
+    _healthy(w)
+    assert len(w.scenario.workspace.obstacles) == 1
+
+
+def test_arm_explorer_tip_drag_follows_by_ik_and_says_when_out_of_reach():
+    w = widgets.arm_explorer()
+    tip = _xy(w.pose_line)[-1]
+    for elbow in ("up", "down"):
+        _set(w, tip_elbow=elbow)
+        w.drag(w.ax, [tuple(tip), (55.0, 50.0), (60.0, 55.0)])
+        _healthy(w)
+        np.testing.assert_allclose(_xy(w.pose_line)[-1], [60.0, 55.0], atol=1e-6)
+        q = SC.arm.inverse(60.0, 55.0, elbow=elbow)
+        np.testing.assert_allclose(
+            [w.value("alpha_deg"), w.value("beta_deg")], np.degrees(np.mod(q, 2 * np.pi))
+        )
+        tip = (60.0, 55.0)
+    w.drag(w.ax, [tip, (99.0, 99.0)])
+    _problem(w, "cannot reach", "reaches only")
+    assert w.reach[1].get_edgecolor()[:3] != (0.55, 0.55, 0.55)
+    np.testing.assert_allclose(_xy(w.pose_line)[-1], [60.0, 55.0], atol=1e-6)  # kept
+    w.click(w.ax, 30.0, 40.0)  # away from the tip: the target moves there
+    _healthy(w)
+    assert (w.value("x"), w.value("y")) == pytest.approx((30.0, 40.0))
+
+
+@pytest.mark.parametrize("build", [widgets.descent_explorer, widgets.wavefront_explorer])
+def test_planner_start_and_goal_by_clicks_in_either_view(build):
+    w = build()
+    first = w.result.path.copy()
+    # the workspace: a new start tip position, same elbow
+    w.click(w.ax_ws, 25.0, 65.0)
+    _healthy(w)
+    assert (w.value("start_x"), w.value("start_y")) == pytest.approx((25.0, 65.0))
+    q = SC.arm.inverse(25.0, 65.0, elbow=w.value("start_elbow"))
+    assert tuple(w.cs.cell_of(w.result.path[0])) == tuple(w.cs.cell_of(np.asarray(q)))
+    assert not np.array_equal(w.result.path, first)  # re-planned
+    # the C-space: the goal at a free configuration, either elbow
+    _set(w, click="goal")
+    free = np.argwhere(~w.cs.occupied)
+    for i, j in free[[len(free) // 3, 2 * len(free) // 3]]:
+        q = np.array([w.cs.alphas[i], w.cs.betas[j]])
+        w.click(w.ax_cs, *np.degrees(q))
+        assert not w.message.startswith("Unexpected"), w.message
+        elbow = w.value("goal_elbow")
+        g = np.asarray(SC.arm.inverse(w.value("goal_x"), w.value("goal_y"), elbow=elbow))
+        gap = np.abs(np.angle(np.exp(1j * (g - q))))
+        assert gap.max() < 1e-6  # the clicked configuration, up to slider clipping
+        assert tuple(w.cs.cell_of(g)) == (i, j)
+
+
+def test_set_values_updates_once_and_sends_one_figure():
+    w = widgets.descent_explorer()
+    calls = []
+    update = w.update
+    w.update = lambda: (calls.append(1), update())
+    w.set_values(start_x=22.0, start_y=68.0, goal_x=58.0)
+    assert len(calls) == 1
+    assert (w.value("start_x"), w.value("start_y"), w.value("goal_x")) == (22.0, 68.0, 58.0)
+
+
+def test_stale_pointer_moves_are_dropped_but_the_release_is_drawn(monkeypatch):
+    """A move that queued behind slow updates is skipped; the release always lands."""
+    import course_lib.widgets._base as base
+
+    w = widgets.cspace_explorer()
+    seen = []
+    w.on_pointer = lambda kind, ax, x, y: seen.append((kind, round(x)))
+    now = [1000.0]
+    monkeypatch.setattr(base.time, "monotonic", lambda: now[0] / 1e3)
+
+    def send(kind, x, stamp):
+        px, py = widgets.data_to_pixel(w.ax_cs, x, 100.0)
+        w._pointer({"type": kind, "dataX": px, "dataY": py, "timeStamp": stamp})
+
+    send("mousedown", 10, 990.0)  # 10 ms in flight
+    now[0] = 1100.0
+    send("mousemove", 20, 1090.0)  # fresh
+    now[0] = 1300.0
+    send("mousemove", 30, 1120.0)  # waited 180 ms: stale
+    send("mousemove", 40, 1290.0)  # fresh
+    send("mouseup", 35, 1150.0)  # the release, however late
+    send("mousemove", 50, 1299.0)  # after the release: ignored
+    assert seen == [("down", 10), ("move", 20), ("move", 40), ("up", 35)]
+
+
+def test_continuous_sliders_follow_a_drag():
+    for build in BUILDERS:
+        w = build()
+        for name, c in w.controls.items():
+            if isinstance(c, W_FloatSlider):
+                assert c.continuous_update, (build.__name__, name)
+
+
+def test_field_surface_is_the_field_over_its_cut():
+    w = widgets.field_explorer()
+    _set(w, eta=w.value("eta") * 1.5)
+    task = SC.with_(eta=w.value("eta"))
+    u, _ = task.field(w.cs).grid()
+    finite = np.isfinite(u)
+    top = np.percentile(u[finite], 90)
+    rel = np.where(finite, np.minimum(u, top), top) / top
+    idx = w.idx_surface
+    expect = rel[np.ix_(idx, idx)]
+    # each quadrilateral is coloured by the mean of its four corners
+    corners = (expect[:-1, :-1] + expect[1:, :-1] + expect[1:, 1:] + expect[:-1, 1:]) / 4
+    np.testing.assert_allclose(np.asarray(w.surface.get_array()), corners.ravel())
+    assert f"{top:.3g}" in w.message

@@ -1,0 +1,179 @@
+"""The field explorer (notebook 03): the potential over the C-space as a surface and as
+contours, as the gains, the range of influence and the aggregation change.
+
+Both plots show the potential divided by the plot's cut (the 90th percentile of the free
+cells' values, as :func:`course_lib.plotting.clip_potential`), so the 3-D frame, its ticks
+and the colour bar stay fixed and are drawn once; the status line gives the cut. The
+surface is one collection whose polygons are replaced in place on each change."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib import colors
+from matplotlib.artist import Artist
+from matplotlib.cm import ScalarMappable
+
+from .. import plotting as P
+from .. import scenarios
+from ..kinematics import UnreachableError
+from ._base import Explorer, Problem, _new_figure, _remove, _slider, _toggle
+
+__all__ = ["field_explorer"]
+
+#: Contour levels of the relative potential (0 to 1, the cut).
+LEVELS = np.linspace(0.0, 1.0, 21)[1:]
+
+
+def _gain_slider(name: str, value: float, *, fmt: str = ".3g") -> object:
+    top = 4.0 * value if value > 0 else 1.0
+    return _slider(name, value, 0.0, top, top / 200, fmt=fmt)
+
+
+def _rho0(rho0_deg: float) -> float:
+    if not rho0_deg > 0:
+        raise Problem("rho0 must be positive: it is the distance within which obstacles repel.")
+    return float(np.radians(rho0_deg))
+
+
+def _quads(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The surface's quadrilaterals, shape ``((n-1)*(m-1), 4, 3)``, from grids ``(n, m)``."""
+    pts = np.stack([x, y, z], axis=-1)
+    corners = [pts[:-1, :-1], pts[1:, :-1], pts[1:, 1:], pts[:-1, 1:]]
+    return np.stack(corners, axis=2).reshape(-1, 4, 3)
+
+
+class _FieldExplorer(Explorer):
+    def __init__(self, scenario: scenarios.Scenario):
+        self.scenario = scenario
+        self.cs = scenario.cspace()
+        try:
+            self.goal = np.asarray(scenario.goal_q(), dtype=float)
+        except UnreachableError:
+            self.goal = None  # reported by every update
+        controls = {
+            "zeta": _gain_slider("zeta", scenario.zeta),
+            "eta": _gain_slider("eta", scenario.eta),
+            "rho0_deg": _gain_slider("rho0 (deg)", float(np.degrees(scenario.rho0)), fmt=".1f"),
+            "aggregate": _toggle("aggregate", ["max", "sum"], scenario.aggregate),
+        }
+        fig = _new_figure(11.0, 4.6)
+        self.ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+        self.ax_c = fig.add_subplot(1, 2, 2)
+        self.cmap = "viridis"
+        self.norm = colors.Normalize(0.0, 1.0)
+        self.mappable = ScalarMappable(norm=self.norm, cmap=self.cmap)
+        self.cbar = fig.colorbar(self.mappable, ax=self.ax_c, label="potential / cut", shrink=0.9)
+        self.ax_c.set_title("contours")
+        self.ax3.set_title("surface")
+        lo, hi = self.cs.extent_deg[:2]
+        self.ax_c.set(xlim=(lo, hi), ylim=(lo, hi), aspect="equal")
+        self.ax_c.set(xlabel=P.ALPHA_LABEL, ylabel=P.BETA_LABEL)
+        self.ax_c.set(xticks=[0, 90, 180, 270, 360], yticks=[0, 90, 180, 270, 360])
+        self.contours: list[Artist] = []
+        (self.goal_marker,) = self.ax_c.plot(
+            [], [], "*", color=P.GOAL_COLOR, markeredgecolor="w", markersize=14, zorder=5
+        )
+        if self.goal is not None:
+            g = np.degrees(np.mod(self.goal, 2 * np.pi))
+            self.goal_marker.set_data([g[0]], [g[1]])
+        # sampled at most about 45 x 45 (surface) and 90 x 90 (contours): fast, and enough
+        n = self.cs.n
+        s_surf, s_cont = max(1, round(n / 45)), max(1, round(n / 90))
+        self.idx_surface, self.idx_contour = np.r_[0:n:s_surf], np.r_[0:n:s_cont]
+        a = np.degrees(self.cs.alphas)
+        b = np.degrees(self.cs.betas)
+        self.aa, self.bb = np.meshgrid(a[self.idx_surface], b[self.idx_surface], indexing="ij")
+        self.a_c, self.b_c = a[self.idx_contour], b[self.idx_contour]
+        flat = np.zeros_like(self.aa)
+        self.surface = self.ax3.plot_surface(
+            self.aa, self.bb, flat, cmap=self.cmap, norm=self.norm, linewidth=0,
+            antialiased=False, rstride=1, cstride=1,
+        )  # fmt: skip
+        self.ax3.set(xlim=(0, 360), ylim=(0, 360), zlim=(0, 1))
+        self.ax3.set(xticks=[0, 90, 180, 270, 360], yticks=[0, 90, 180, 270, 360])
+        self.ax3.set(xlabel=P.ALPHA_LABEL, ylabel=P.BETA_LABEL, zlabel="potential / cut")
+        self.ax3.set_autoscale_on(False)
+        columns = [["zeta", "eta", "rho0_deg"], ["aggregate"]]
+        super().__init__(controls, fig, columns=columns, dynamic=[self.goal_marker])
+        self.lay_out()
+        self.layer(self.surface)
+        self.update()
+
+    def _clear(self) -> None:
+        self.forget(*self.contours)
+        for c in self.contours:
+            _remove(c)
+        self.contours = []
+        self.invalidate()
+
+    def _compute(self) -> str:
+        self._clear()
+        if self.goal is None:
+            self.surface.set_visible(False)
+            x, y = self.scenario.goal
+            lo, hi = self.scenario.arm.reach
+            raise Problem(
+                f"The scenario's goal ({x:.1f}, {y:.1f}) is out of the arm's reach ({lo:g} to "
+                f"{hi:g} from the base): there is no goal configuration to attract the arm."
+            )
+        task = self.scenario.with_(
+            zeta=self.value("zeta"),
+            eta=self.value("eta"),
+            rho0=_rho0(self.value("rho0_deg")),
+            aggregate=self.value("aggregate"),
+        )
+        field = task.field(self.cs)  # cached by the scenarios module, with its grid
+        u, _ = field.grid()
+        z, top = P.clip_potential(u)
+        rel = z / top  # 0 .. 1: the frame and the colour bar never change
+        zs = rel[np.ix_(self.idx_surface, self.idx_surface)]
+        quads = _quads(self.aa, self.bb, zs)
+        self.surface.set_verts(quads)
+        self.surface.set_array(quads[:, :, 2].mean(axis=1))
+        self.surface.set_visible(True)
+        zc = rel[np.ix_(self.idx_contour, self.idx_contour)]
+        levels = LEVELS[LEVELS > zc.min()]
+        if len(levels):
+            cs = self.ax_c.contour(
+                self.a_c, self.b_c, zc.T, levels=levels, cmap=self.cmap, norm=self.norm
+            )
+            self.contours = [cs]
+            self.layer(cs)
+        free = np.isfinite(u)
+        i, j = self.cs.cell_of(self.goal)
+        return (
+            f"Potential ({field.aggregate} of the repulsive terms) is {u[i, j]:.3g} at the goal "
+            f"and up to {u[free].max():.3g} on free cells; both plots show it divided by the "
+            f"cut at {top:.3g}."
+        )
+
+
+def field_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
+    """The potential field over the C-space as a surface and as contours.
+
+    Controls: ``zeta`` (attraction), ``eta`` (repulsion), ``rho0_deg`` (the obstacles' range
+    of influence, degrees) and ``aggregate`` (``"max"``: nearest obstacle point only,
+    ``"sum"``: all of them, the notes' formula). The goal is the scenario's. Both plots
+    show the potential divided by the cut (the 90th percentile of the free cells, given on
+    the status line); values above the cut and obstacles show as the plateau at 1.
+
+    Parameters
+    ----------
+    scenario : Scenario, optional
+        Default :data:`course_lib.scenarios.DEFAULT`.
+
+    Returns
+    -------
+    Explorer
+
+    Examples
+    --------
+    >>> w = field_explorer()
+    >>> w.controls["rho0_deg"].value = 0.0
+    >>> w.ok
+    False
+    >>> w.controls["rho0_deg"].value = 20.0
+    >>> w.ok
+    True
+    """
+    return _FieldExplorer(scenarios.DEFAULT if scenario is None else scenario)
