@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from ipywidgets import FloatSlider as W_FloatSlider  # noqa: E402
+from matplotlib.artist import Artist  # noqa: E402
 
 from course_lib import Arm, Circle, build_cspace, scenarios, widgets  # noqa: E402
 from course_lib.wavefront import wavefront  # noqa: E402
@@ -27,10 +28,19 @@ def _no_pyplot_figures():
 
 
 def _png(w: widgets.Explorer) -> bytes:
-    assert w.out.format == "png"
+    """What the page shows now (a JPEG), checked to decode to the figure's size; returned
+    as the figure's PNG, pixel for pixel."""
+    import io
+
+    import PIL.Image
+
     data = bytes(w.out.value)
-    assert data.startswith(b"\x89PNG")
-    return data
+    assert w.out.format == "jpeg" and data.startswith(b"\xff\xd8")
+    shown = PIL.Image.open(io.BytesIO(data))
+    assert shown.size == w.fig.canvas.get_width_height()
+    png = w.png()
+    assert png.startswith(b"\x89PNG")
+    return png
 
 
 def _set(w: widgets.Explorer, **values) -> None:
@@ -223,7 +233,10 @@ def test_field_explorer_redraws_layers_in_place():
     first = w.contours
     w.controls["eta"].value = w.controls["eta"].value * 2
     _healthy(w)
-    assert w.contours is not first and first[0].axes is None  # the old layer was removed
+    assert w.contours is not first
+    # the old layer was removed (on matplotlib 3.7 a ContourSet is its collections)
+    parts = [first[0]] if isinstance(first[0], Artist) else first[0].collections
+    assert parts and all(p.axes is None for p in parts)
     assert len(w.ax3.collections) == 1  # one surface, not one per change
     assert len(fig.axes) == n_axes  # no new colour bar per change
     w.controls["aggregate"].value = "sum"

@@ -22,6 +22,12 @@ from matplotlib.layout_engine import PlaceHolderLayoutEngine
 #: Figure resolution of the explorers (dots per inch); lower renders faster.
 DPI = 80
 
+#: How the figure travels to the page: JPEG at this quality without chroma subsampling
+#: encodes in about a tenth of the time of a PNG of the same figure (PNG's adaptive row
+#: filters are the slow part) at about the same size, and keeps thin coloured lines sharp.
+IMAGE_FORMAT = "jpeg"
+JPEG_QUALITY = 92
+
 #: While a button is held, pointer moves reach the kernel at most once per this many ms.
 MOVE_WAIT_MS = 40
 
@@ -174,7 +180,7 @@ class Explorer(W.VBox):
     status : ipywidgets.HTML
         One line: what the current values give, or why they give nothing.
     out : ipywidgets.Image
-        The rendered figure (a PNG); ``view`` is the same widget.
+        The rendered figure (see :data:`IMAGE_FORMAT`); ``view`` is the same widget.
     fig : matplotlib.figure.Figure
         The explorer's one figure; updated in place, never replaced.
     message : str
@@ -198,7 +204,7 @@ class Explorer(W.VBox):
         self.sliders = self.controls
         self.fig = fig
         self.status = W.HTML(layout=W.Layout(min_height="1.6em"))
-        self.out = W.Image(format="png")
+        self.out = W.Image(format=IMAGE_FORMAT)
         self.view = self.out
         self.message = ""
         self.ok = True
@@ -427,20 +433,32 @@ class Explorer(W.VBox):
             self.fig.set_layout_engine("none")
         self.invalidate(frame=True)
 
-    def png(self) -> bytes:
-        """The figure as it is now, as PNG bytes (after :meth:`draw`)."""
+    def _rgb(self) -> PIL.Image.Image:
         canvas = self.fig.canvas
-        img = PIL.Image.frombuffer(
+        return PIL.Image.frombuffer(
             "RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1
-        ).convert("RGB")  # opaque figure: a smaller PNG, faster to encode and to send
+        ).convert("RGB")  # opaque figure: a smaller image, faster to encode and to send
+
+    def png(self) -> bytes:
+        """The figure as it is now, as PNG bytes (after :meth:`draw`): lossless, for tests
+        and for saving."""
         buf = io.BytesIO()
-        img.save(buf, format="png", compress_level=1)
+        self._rgb().save(buf, format="png", compress_level=1)
+        return buf.getvalue()
+
+    def encoded(self) -> bytes:
+        """The figure as it is now, encoded as the page gets it (:data:`IMAGE_FORMAT`)."""
+        buf = io.BytesIO()
+        if IMAGE_FORMAT == "jpeg":
+            self._rgb().save(buf, format="jpeg", quality=JPEG_QUALITY, subsampling=0)
+        else:
+            self._rgb().save(buf, format="png", compress_level=1)
         return buf.getvalue()
 
     def render(self) -> None:
-        """Draw the figure and show it (as a PNG, in binary) in the image widget."""
+        """Draw the figure and send it (binary) to the image widget."""
         self.draw()
-        self.out.value = self.png()
+        self.out.value = self.encoded()
 
     # ------------------------------------------------------------ updating
     def _compute(self) -> str:  # pragma: no cover - every explorer overrides it

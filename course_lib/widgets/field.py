@@ -21,7 +21,10 @@ from ._base import Explorer, Problem, _new_figure, _remove, _slider, _toggle
 __all__ = ["field_explorer"]
 
 #: Contour levels of the relative potential (0 to 1, the cut).
-LEVELS = np.linspace(0.0, 1.0, 21)[1:]
+LEVELS = np.linspace(0.0, 1.0, 13)[1:]
+
+#: Samples per side drawn: the surface and the contours (fast to draw, and enough to see).
+SURFACE_SAMPLES, CONTOUR_SAMPLES = 30, 60
 
 
 def _gain_slider(name: str, value: float, *, fmt: str = ".3g") -> object:
@@ -76,9 +79,9 @@ class _FieldExplorer(Explorer):
         if self.goal is not None:
             g = np.degrees(np.mod(self.goal, 2 * np.pi))
             self.goal_marker.set_data([g[0]], [g[1]])
-        # sampled at most about 45 x 45 (surface) and 90 x 90 (contours): fast, and enough
         n = self.cs.n
-        s_surf, s_cont = max(1, round(n / 45)), max(1, round(n / 90))
+        s_surf = max(1, round(n / SURFACE_SAMPLES))
+        s_cont = max(1, round(n / CONTOUR_SAMPLES))
         self.idx_surface, self.idx_contour = np.r_[0:n:s_surf], np.r_[0:n:s_cont]
         a = np.degrees(self.cs.alphas)
         b = np.degrees(self.cs.betas)

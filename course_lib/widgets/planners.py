@@ -242,6 +242,20 @@ def descent_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     return _DescentExplorer(scenarios.DEFAULT if scenario is None else scenario)
 
 
+def _round_up(top: int) -> int:
+    """``top`` rounded up to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten: the
+    colour range of the waves changes (and its colour bar is redrawn) only now and then.
+
+    >>> [_round_up(v) for v in (3, 9, 11, 137, 152, 2000)]
+    [3, 10, 15, 150, 200, 2000]
+    """
+    e = 10 ** int(np.floor(np.log10(top)))
+    for k in (1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10):
+        if k * e >= top:
+            return int(np.ceil(k * e))
+    return int(10 * e)  # pragma: no cover - the loop ends at 10 * e >= top
+
+
 class _WavefrontExplorer(_PlannerExplorer):
     def __init__(self, scenario: scenarios.Scenario):
         extra = {
@@ -254,7 +268,7 @@ class _WavefrontExplorer(_PlannerExplorer):
         super().__init__(controls, fig, columns=self._columns(extra), dynamic=self._path_artists())
         self.wave_image.set_clim(2, 10000)  # lay out with wide tick labels, so later ones fit
         self.lay_out()
-        self.layer(self.bg_image, self.wave_image, self.cbar_ax)
+        self.layer(self.bg_image, self.wave_image)  # the colour bar stays in the frame
         self.update()
 
     def _draw_map(self) -> None:
@@ -271,8 +285,10 @@ class _WavefrontExplorer(_PlannerExplorer):
         background, waves = P.wavefront_layers(grid)
         self.bg_image.set_data(background)
         self.wave_image.set_data(waves)
-        top = int(grid.max())
-        self.wave_image.set_clim(2, max(top, 3))
+        top = _round_up(max(int(grid.max()), 3))
+        if self.wave_image.get_clim() != (2, top):  # rare: the colour bar is redrawn
+            self.wave_image.set_clim(2, top)
+            self.invalidate(frame=True)
 
     def _compute(self) -> str:
         wrap = bool(self.value("wrap"))

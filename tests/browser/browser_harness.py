@@ -531,17 +531,18 @@ def _wait_for(page, predicate, timeout: float):
         page.wait_for_timeout(100)
 
 
-def move_sliders(page, nb: dict, report: NotebookReport) -> None:
+def move_sliders(page, nb: dict, report: NotebookReport, *, mouse: bool = False) -> None:
     """In each cell whose output holds a slider, move its first slider one step from the
-    keyboard and require that both its readout and the cell's figure change."""
+    keyboard (or, with ``mouse=True``, drag it a little) and require that both its readout
+    and the cell's figure change."""
     cells = page.locator(".jp-NotebookPanel .jp-Notebook .jp-Cell")
     for i in range(cells.count()):
         handles = cells.nth(i).locator(".jp-Cell-outputArea .noUi-handle")
         if handles.count():
-            _move_slider(page, cells.nth(i), handles.first, _cell_label(nb, i), report)
+            _move_slider(page, cells.nth(i), handles.first, _cell_label(nb, i), report, mouse)
 
 
-def _move_slider(page, cell, handle, label: str, report: NotebookReport) -> None:
+def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=False) -> None:
     handle.scroll_into_view_if_needed()
     if not handle.is_visible():
         report.problems.append(f"{label}: its slider is not visible")
@@ -566,8 +567,18 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport) -> None
     before = value()
     at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
     key = "ArrowLeft" if at_max else "ArrowRight"
-    handle.focus()
-    page.keyboard.press(key)
+    if mouse:
+        key = "a mouse drag"
+        box = handle.bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        page.mouse.move(x, y)
+        page.mouse.down()
+        for k in range(1, 6):
+            page.mouse.move(x + (-6 if at_max else 6) * k, y)
+        page.mouse.up()
+    else:
+        handle.focus()
+        page.keyboard.press(key)
     after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT)
     if not after:
         report.problems.append(f"{label}: {key} on its slider did not change the readout")
@@ -649,6 +660,109 @@ def _check(page, server, rel_path, shot, nb, report) -> NotebookReport:
     if shot is not None:
         screenshot(page, shot)
     return report
+
+
+# Notebook 7 has no status bar: the kernel's state comes from the notebook's session
+_NB7_KERNEL_JS = """() => {
+  const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+  const ctx = w && w.sessionContext;
+  const k = ctx && ctx.session && ctx.session.kernel;
+  return {status: k ? k.status : null, ready: !!(ctx && ctx.isReady)};
+}"""
+
+
+# Notebook 7 renders off-screen cells with ``content-visibility``, so their text is not in
+# ``innerText``: the cell records come from the notebook's model instead (same shape as
+# ``_CELLS_JS``; widget error boxes are a DOM matter and are checked for visible cells only)
+_NB7_CELLS_JS = """() => {
+  const w = window.jupyterapp.shell.currentWidget;
+  const cells = w.content.model.cells;
+  const dom = [...w.node.querySelectorAll('.jp-Notebook .jp-Cell')];
+  const text = (t) => Array.isArray(t) ? t.join('') : String(t || '');
+  const out = [];
+  for (let i = 0; i < cells.length; i++) {
+    const c = cells.get(i).toJSON();
+    const outputs = c.outputs || [];
+    const stderr = [], plain = [];
+    for (const o of outputs) {
+      if (o.output_type === 'error') stderr.push((o.ename + ': ' + o.evalue).slice(0, 1500));
+      if (o.output_type === 'stream' && o.name === 'stderr')
+        stderr.push(text(o.text).slice(0, 1500));
+      const data = o.data || {};
+      if (data['text/plain'] && !data['application/vnd.jupyter.widget-view+json'])
+        plain.push(text(data['text/plain']).slice(0, 300));
+    }
+    const el = dom[i];
+    out.push({
+      prompt: c.cell_type !== 'code' ? ''
+        : (c.execution_count ? `[${c.execution_count}]:` : '[ ]:'),
+      stderr, plain,
+      widgetErrors: el ? [...el.querySelectorAll('.jupyter-widgets-error-widget')]
+        .map(e => e.textContent.slice(0, 300)) : [],
+      handles: el ? el.querySelectorAll('.noUi-handle').length : 0,
+    });
+  }
+  return out;
+}"""
+
+
+def _nb7_idle(page) -> bool:
+    state = page.evaluate(_NB7_KERNEL_JS)
+    return state["ready"] and state["status"] == "idle"
+
+
+def check_notebook7(page, server: LabServer, rel_path: str) -> NotebookReport:
+    """As :func:`check_notebook`, for a server started with ``notebook7=True``: open
+    ``notebooks/<rel_path>`` in Notebook 7, run all cells, require no error or stderr, and
+    move each explorer's first slider (readout and figure must change)."""
+    nb = json.loads((server.root / rel_path).read_text(encoding="utf-8"))
+    report = NotebookReport(f"{rel_path} (Notebook 7)", has_explorer(nb))
+    try:
+        t0 = time.monotonic()
+        page.goto(server.url(f"notebooks/{rel_path}"))
+        page.wait_for_function(
+            "([n]) => { const p = document.querySelector('.jp-NotebookPanel');"
+            " return p && p.querySelectorAll('.jp-Notebook .jp-Cell').length === n; }",
+            arg=[len(nb["cells"])],
+            timeout=KERNEL_TIMEOUT * 1000,
+        )
+        if not _wait_for(page, lambda: _nb7_idle(page), KERNEL_TIMEOUT):
+            raise AssertionError(f"kernel not idle: {page.evaluate(_NB7_KERNEL_JS)}")
+        report.timings["open"] = time.monotonic() - t0
+        t1 = time.monotonic()
+        page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
+        expect = [
+            i for i, c in enumerate(nb["cells"]) if c["cell_type"] == "code" and _source(c).strip()
+        ]
+
+        def finished():
+            cells = page.evaluate(_NB7_CELLS_JS)
+            done = all(_ran(cells[i]["prompt"]) for i in expect)
+            errored = any(c["stderr"] for c in cells)
+            running = any(c["prompt"] == "[*]:" for c in cells)
+            return cells if (done or errored) and not running and _nb7_idle(page) else None
+
+        cells = _wait_for(page, finished, RUN_TIMEOUT)
+        if not cells:
+            raise AssertionError(f"Run All did not finish in {RUN_TIMEOUT:.0f} s")
+        report.timings["run_all"] = time.monotonic() - t1
+        if report.explorer:
+            _wait_for(page, lambda: page.locator(".jp-Cell-outputArea .noUi-handle").count(), 10)
+            cells = page.evaluate(_NB7_CELLS_JS)
+        report.problems += output_problems(nb, cells)
+        if report.explorer and not report.problems:
+            if not any(c["handles"] for c in cells):
+                report.problems.append("no slider (.noUi-handle) rendered under Notebook 7")
+            # the keyboard does not reach the sliders' handles in Notebook 7.6: drag them
+            move_sliders(page, nb, report, mouse=True)
+            report.problems += [
+                p
+                for p in output_problems(nb, page.evaluate(_NB7_CELLS_JS))
+                if p not in report.problems
+            ]
+        return report
+    finally:
+        _record(report)
 
 
 def _record(report: NotebookReport) -> None:
