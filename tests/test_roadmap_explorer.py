@@ -6,8 +6,6 @@ re-checked densely.
 
 from __future__ import annotations
 
-import base64
-
 import numpy as np
 
 from course_lib import scenarios
@@ -18,7 +16,7 @@ from course_lib.wavefront import first_collision
 
 
 def png_of(w) -> bytes:
-    return base64.b64decode(w.out.outputs[0]["data"]["image/png"])
+    return w.png()  # the figure as last rendered
 
 
 def test_renders_and_the_path_is_the_roadmaps():
