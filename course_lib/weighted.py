@@ -108,6 +108,14 @@ def grid_graph(
     (20, 23.313708)
     """
     occ = _occupancy(occupied)
+    s, d, w = _edges(occ, bool(wrap), bool(corner_cutting))
+    return csr_matrix((w, (s, d)), shape=(occ.size, occ.size))
+
+
+def _edges(
+    occ: NDArray[np.bool_], wrap: bool, corner_cutting: bool
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.float64]]:
+    """Flat-index ends and lengths of every allowed move, each undirected edge once."""
     shape = occ.shape
     idx = np.arange(occ.size).reshape(shape)
     free = ~occ
@@ -136,8 +144,31 @@ def grid_graph(
         src.append(idx[keep])
         dst.append(np.roll(idx, shift, axis=axes)[keep])
         wts.append(np.full(src[-1].size, float(np.sqrt((o * o).sum()))))
-    s, d, w = (np.concatenate(x) for x in (src, dst, wts))
-    return csr_matrix((w, (s, d)), shape=(occ.size, occ.size))
+    return tuple(np.concatenate(x) for x in (src, dst, wts))  # type: ignore[return-value]
+
+
+def _free_dijkstra(
+    occ: NDArray[np.bool_], goal: int, wrap: bool, corner_cutting: bool
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """Dijkstra from flat cell ``goal`` on the graph of the free cells only.
+
+    The same graph as :func:`grid_graph`, with the occupied cells (most of a C-space grid)
+    left out of the node set, so the compiled search never carries them. Returns per-cell
+    costs (``inf`` where not reached or occupied) and predecessors (flat indices, -1 for
+    none).
+    """
+    s, d, w = _edges(occ, wrap, corner_cutting)
+    free = np.flatnonzero(~occ.ravel())
+    compact = np.full(occ.size, -1, dtype=np.intp)
+    compact[free] = np.arange(free.size)
+    graph = csr_matrix((w, (compact[s], compact[d])), shape=(free.size, free.size))
+    c, p = dijkstra(graph, directed=False, indices=compact[goal], return_predecessors=True)
+    cost = np.full(occ.size, np.inf)
+    cost[free] = c
+    pred = np.full(occ.size, -1, dtype=np.intp)
+    reached = p >= 0
+    pred[free[reached]] = free[p[reached]]
+    return cost, pred
 
 
 def weighted_costs(
@@ -169,9 +200,7 @@ def weighted_costs(
     """
     occ = _occupancy(occupied)
     g = _cell("goal", goal, occ)
-    graph = grid_graph(occ, wrap=wrap, corner_cutting=corner_cutting)
-    cost = dijkstra(graph, directed=False, indices=g)
-    cost[occ.ravel()] = np.inf
+    cost, _ = _free_dijkstra(occ, g, bool(wrap), bool(corner_cutting))
     return cost.reshape(occ.shape)
 
 
@@ -205,8 +234,7 @@ def weighted_path(
     occ = _occupancy(occupied)
     s = _cell("start", start, occ)
     g = _cell("goal", goal, occ)
-    graph = grid_graph(occ, wrap=wrap, corner_cutting=corner_cutting)
-    _, pred = dijkstra(graph, directed=False, indices=g, return_predecessors=True)
+    _, pred = _free_dijkstra(occ, g, bool(wrap), bool(corner_cutting))
     if s != g and pred[s] < 0:
         return None
     cells = [s]
