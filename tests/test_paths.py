@@ -147,3 +147,30 @@ def test_shortcut_on_the_course_set_ups(name):
     np.testing.assert_array_equal(short[[0, -1]], path[[0, -1]])
     rows = [int(np.flatnonzero((path == q).all(axis=1))[0]) for q in short]
     assert rows == sorted(rows)  # a subsequence, in order
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(2, 25), st.integers(0, 10**6), st.floats(0.0, 1.0))
+def test_shortcut_properties_for_any_recheck(m, seed, p_free):
+    rng = np.random.default_rng(seed)
+    path = np.cumsum(rng.normal(scale=0.2, size=(m, 2)), axis=0)
+    free_pairs = {}  # a made-up re-check: each (i, j) free or not, fixed per pair
+
+    def index(q):
+        return int(np.flatnonzero((path == q).all(axis=1))[0])
+
+    def recheck(seg):
+        key = (index(seg[0]), index(seg[1]))
+        if key not in free_pairs:
+            free_pairs[key] = bool(rng.random() < p_free)
+        return None if free_pairs[key] else 0
+
+    out = shortcut(path, recheck)
+    rows = [index(q) for q in out]
+    assert rows[0] == 0 and rows[-1] == m - 1 and rows == sorted(set(rows))
+    for a, b in zip(rows, rows[1:]):
+        # each kept jump is the path's own step or a segment the re-check passed, and no
+        # later point from a was free (greedy: the furthest)
+        assert b == a + 1 or free_pairs[(a, b)]
+        assert all(not free_pairs.get((a, c), False) for c in range(b + 1, m))
+    assert joint_length(out) <= joint_length(path) + 1e-9

@@ -23,9 +23,6 @@ from .harness import (
     show,
 )
 
-__all__ = ["check_shortcut_step", "check_edge_free", "check_relax"]
-
-
 # --------------------------------------------------------------------------- shortcut step
 
 
