@@ -24,20 +24,26 @@ notebook as a coloured box and as plain text elsewhere, in one of three states:
     "not attempted yet".
 
 A check never shows a traceback from inside ``course_lib``: an exception raised by the
-student's code becomes a one-sentence message naming its type and the input that caused it,
-and a call that runs longer than :data:`TIME_LIMIT` seconds is stopped and reported (on
-platforms with ``SIGALRM``, when called from the main thread, as a notebook cell is).
+student's code (``sys.exit()`` included) becomes a one-sentence message naming its type and
+the input that caused it; the calls of one check together may take :data:`TIME_LIMIT`
+seconds, after which the student's code is stopped in a way a bare ``except:`` cannot
+swallow (Kernel > Interrupt stops it the same way); what it prints or warns is shown inside
+the verdict, never on the cell's error stream. In a notebook the verdict is *displayed*
+(``display_data``), so a check cell has no value that nbgrader would try to read as a score.
 Everything is deterministic (fixed seeds, no timings, no memory addresses), so a check's
 output can be compared by nbval.
 
 Autograding
 -----------
-By default (interactive use) a check never raises, so a student version runs top to bottom
-with every check saying "not attempted yet". To make a check *fail its cell*, as nbgrader's
-autograder needs, set the environment variable ``COURSE_CHECKS_STRICT=1`` before the kernel
-starts (``COURSE_CHECKS_STRICT=1 nbgrader autograde ps1``): every check that does not pass
-then raises :class:`CheckFailed`, an ``AssertionError`` whose IPython traceback is just the
-message. ``result.assert_passed()`` does the same for one result in any mode.
+Outside a grader a check never raises, so a student version runs top to bottom with every
+check saying "not attempted yet". Under ``nbgrader autograde`` and ``nbgrader validate``
+the checks are strict by themselves: every check that does not pass raises
+:class:`CheckFailed` (an ``AssertionError`` whose IPython traceback is just the message), so
+its cell earns no points. For other graders set ``COURSE_CHECKS_STRICT=1`` in the grader's
+environment (``0`` turns strictness off). The mode is read from the environment the kernel
+*started* with, so student code cannot switch it; see :mod:`course_lib.checks.harness`, which
+also shows how to write a new check. ``result.assert_passed()`` raises for one result in any
+mode.
 
 The exercises, per notebook and from easy to hard, are listed in :data:`EXERCISES`; the
 check of exercise ``name`` is ``check_<name>``.

@@ -1,31 +1,199 @@
-"""The check harness: run a student's function safely and turn what happens into a verdict."""
+"""The check harness: run a student's function safely and turn what happens into a verdict.
+
+A *check* grades one exercise: it calls the student's function on chosen inputs and returns
+a :class:`CheckResult` (``"passed"``, ``"failed"`` with a hint, or ``"todo"`` while the
+function is still the stub). Everything here is public so that an instructor can write a
+graded check for a new exercise, or for a variant of one, with the same verdicts, hints,
+time budget and strict behaviour as the course's own.
+
+Writing a check
+---------------
+Decorate a *body* with :func:`check`. The body takes the student's function, calls it only
+through :func:`call` (which stops it when the check's time budget is spent, turns its
+exceptions, ``sys.exit()`` and a stub's ``NotImplementedError`` into verdicts, and keeps its
+prints and warnings out of the cell's error stream), raises :class:`Fail` with one sentence
+when an answer is wrong, and returns the sentence shown when everything is right:
+
+>>> import numpy as np
+>>> from course_lib.checks.harness import Fail, as_number, call, check, close, need_function, vec
+>>> @check("joint_distance")
+... def check_joint_distance(joint_distance):
+...     '''Check ``joint_distance(q1, q2)``: the Euclidean distance of two configurations.'''
+...     need_function(joint_distance, "joint_distance")
+...     cases = [(np.array([0.0, 0.0]), np.array([3.0, 4.0]))]
+...     for q1, q2 in cases:
+...         where = f"for q1 = {vec(q1)}, q2 = {vec(q2)}"
+...         got = as_number(call(joint_distance, "joint_distance", where, q1, q2),
+...                         "joint_distance", where)
+...         expected = float(np.hypot(*(q2 - q1)))
+...         if not close(got, expected):
+...             hint = " Take the square root." if close(got, expected**2) else ""
+...             raise Fail(f"{where} your joint_distance returned {got:g}; "
+...                        f"expected {expected:g}." + hint)
+...     return f"your joint_distance is right for all {len(cases)} cases."
+>>> def joint_distance(q1, q2):
+...     raise NotImplementedError()
+>>> check_joint_distance(joint_distance).state
+'todo'
+>>> def joint_distance(q1, q2):
+...     return float(((q2 - q1) ** 2).sum())
+>>> r = check_joint_distance(joint_distance)
+>>> r.state
+'failed'
+>>> print(r.message)
+For q1 = (0, 0), q2 = (3, 4) your joint_distance returned 25; expected 5. Take the square root.
+>>> def joint_distance(q1, q2):
+...     print("working...")
+...     return float(np.linalg.norm(q2 - q1))
+>>> r = check_joint_distance(joint_distance)
+>>> r.passed, r.message
+(True, 'Your joint_distance is right for all 1 cases.')
+>>> print(r.output)
+Your code printed (shown here, not in the cell's error stream):
+working...
+
+The result shows in a notebook as a coloured box (as ``display_data``, so nbgrader never
+tries to read it as a score) and as text elsewhere; ``result.passed``, ``.state`` and
+``.message`` are for code and tests.
+
+Strict mode: exact marks under a grader
+---------------------------------------
+Outside a grader a check never raises, so a student version runs top to bottom. Under a
+grader every check that does not pass raises :class:`CheckFailed`, so its cell fails and earns
+no points. A check is strict when the process *started* with any of
+
+- ``NBGRADER_EXECUTION=autograde`` or ``=validate`` (nbgrader sets it, and
+  ``NBGRADER_VALIDATING=1`` for validate, in the kernel's environment), or
+- ``COURSE_CHECKS_STRICT=1`` (for other graders: otter-grader, ``pytest --nbval``, a
+  JupyterHub service); ``COURSE_CHECKS_STRICT=0`` turns strictness off, even under nbgrader.
+
+The decision is read once, from the environment the process started with (on Linux
+``/proc/self/environ``; elsewhere ``os.environ`` when this module is first imported), so a
+student's ``os.environ[...] = ...`` cannot switch it. :func:`strict` says which mode is on.
+
+Time budget
+-----------
+All calls of one check together may take :data:`TIME_LIMIT` seconds (or the check's own
+``time_limit``). When the budget is spent the student's code is stopped and cannot carry on:
+in the main thread (a notebook cell) ``SIGALRM`` raises the stop and from then on every line
+of the student's frames raises it again, so bare ``except:`` clauses, nested or not, cannot
+swallow it; Kernel > Interrupt during a student's call stops it the same way and fails the
+check. Outside the main thread a watchdog thread raises the stop in the student's thread and
+repeats it (a loop with one bare ``except:`` is stopped; handlers nested several deep may
+outlast it there). A single long numpy call is stopped when it returns.
+
+Grading one exercise on its own, and forbidden calls
+----------------------------------------------------
+``call(fn, ..., helpers={"is_local_minimum": reference})`` runs the student's function with
+the course's reference standing in for an earlier exercise it calls, so a stub or a slip
+there does not cost this exercise; ``call(fn, ..., forbidden=[(Arm, "forward")])`` fails the
+check, with a sentence saying so, when the student's own code calls a library function the
+exercise asks them to write (the library may still use it internally).
+"""
 
 from __future__ import annotations
 
 import functools
 import html
+import inspect
 import math
 import os
 import re
-import signal
-import threading
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, ParamSpec
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..kinematics import Arm
+from ._sandbox import (
+    _Capture,
+    _forbid,
+    _Interrupted,
+    _local,
+    _OutOfTime,
+    _State,
+    _state,
+    _Swap,
+    _Watchdog,
+)
 
-#: Seconds one call of a student's function may take before the check stops it.
-TIME_LIMIT = 10.0
+#: Seconds all the calls of one check together may take before the check stops the student's
+#: code (below nbgrader's 30-s cell timeout).
+TIME_LIMIT = 20.0
 
-#: Environment variable that makes a check raise :class:`CheckFailed` unless it passes.
+#: Environment variable that forces strict mode on (``1``) or off (``0``) for any grader.
 STRICT_ENV = "COURSE_CHECKS_STRICT"
 
 TWO_PI = 2.0 * np.pi
+
+_P = ParamSpec("_P")
+
+
+# ---------------------------------------------------------------------------------------
+# Strict mode, decided from the environment the process started with
+# ---------------------------------------------------------------------------------------
+
+_TRUE = ("1", "true", "yes", "on")
+_FALSE = ("0", "false", "no", "off")
+
+
+def _starting_environment() -> dict[str, str]:
+    try:
+        raw = Path("/proc/self/environ").read_bytes()
+    except OSError:
+        return dict(os.environ)  # this module's first import: before any student cell ran
+    env = {}
+    for entry in raw.split(b"\0"):
+        key, sep, value = entry.partition(b"=")
+        if sep:
+            env[key.decode(errors="replace")] = value.decode(errors="replace")
+    return env
+
+
+def _decide(env: Mapping[str, str]) -> str | None:
+    forced = env.get(STRICT_ENV, "").strip().lower()
+    if forced in _TRUE:
+        return f"{STRICT_ENV}={env[STRICT_ENV].strip()}"
+    if forced in _FALSE:
+        return None
+    execution = env.get("NBGRADER_EXECUTION", "").strip().lower()
+    if execution in ("autograde", "validate"):
+        return f"nbgrader {execution}"
+    if env.get("NBGRADER_VALIDATING", "").strip().lower() in _TRUE:
+        return "nbgrader validate"
+    return None
+
+
+_STRICT_REASON = _decide(_starting_environment())
+
+
+def strict() -> bool:
+    """True when a check that does not pass raises :class:`CheckFailed` (under a grader).
+
+    Decided once, from the environment the process started with; see the module notes.
+
+    Examples
+    --------
+    >>> isinstance(strict(), bool)
+    True
+    """
+    return _STRICT_REASON is not None
+
+
+def strict_reason() -> str | None:
+    """Why checks are strict (``"nbgrader autograde"``, ``"COURSE_CHECKS_STRICT=1"``), or None.
+
+    Examples
+    --------
+    >>> strict_reason() is None or strict()
+    True
+    """
+    return _STRICT_REASON
 
 
 # ---------------------------------------------------------------------------------------
@@ -66,6 +234,8 @@ class CheckResult:
         ``"todo"``: the student's function still raises ``NotImplementedError``.
     message : str
         The explanation, one or two sentences.
+    output : str
+        What the student's code printed or warned during the check ("" if nothing).
 
     Examples
     --------
@@ -79,6 +249,7 @@ class CheckResult:
     name: str
     state: str
     message: str
+    output: str = ""
 
     def __post_init__(self) -> None:
         if self.state not in _LABELS:
@@ -95,7 +266,8 @@ class CheckResult:
         return _LABELS[self.state]
 
     def __str__(self) -> str:
-        return f"[{self.name}] {self.label}: {self.message}"
+        text = f"[{self.name}] {self.label}: {self.message}"
+        return text + ("\n" + self.output if self.output else "")
 
     __repr__ = __str__
 
@@ -103,12 +275,25 @@ class CheckResult:
         border, background, symbol = _STYLE[self.state]
         text = html.escape(self.message, quote=False)
         text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
+        output = ""
+        if self.output:
+            output = (
+                '<pre class="course-check-output" style="margin: 0.3em 0 0 0; '
+                f'white-space: pre-wrap;">{html.escape(self.output, quote=False)}</pre>'
+            )
         return (
             f'<div class="course-check course-check-{self.state}" style="border-left: 4px solid '
             f'{border}; background: {background}; padding: 0.4em 0.8em; margin: 0.3em 0;">'
             f"<strong>{symbol} {self.label}</strong> (<code>{html.escape(self.name)}</code>): "
-            f"{text}</div>"
+            f"{text}{output}</div>"
         )
+
+    def _ipython_display_(self) -> None:
+        # Shown as display_data: a check cell then has no execute_result, which nbgrader
+        # would try to read as a score ("cannot be converted to a float").
+        from IPython.display import display
+
+        display({"text/plain": str(self), "text/html": self._repr_html_()}, raw=True)
 
     def assert_passed(self) -> CheckResult:
         """Raise :class:`CheckFailed` unless the check passed; return ``self`` otherwise.
@@ -123,77 +308,166 @@ class CheckResult:
         return self
 
 
-def strict() -> bool:
-    return os.environ.get(STRICT_ENV, "").strip().lower() in ("1", "true", "yes", "on")
-
-
 # ---------------------------------------------------------------------------------------
 # Calling the student's code
 # ---------------------------------------------------------------------------------------
 
 
 class Todo(Exception):
-    pass
+    """Raised (by :func:`call`) when the student's function is still the stub."""
 
 
 class Fail(Exception):
-    pass
+    """Raise with one sentence, the hint included, when the student's answer is wrong."""
 
 
-class _OutOfTime(BaseException):  # BaseException: a student's `except Exception` can't eat it
-    pass
+def call(
+    fn: Callable[..., Any],
+    fname: str,
+    where: str,
+    *args: Any,
+    helpers: Mapping[str, Any] | None = None,
+    forbidden: Iterable[tuple[Any, str]] = (),
+) -> Any:
+    """Call the student's ``fn(*args)`` and turn every way it can go wrong into a verdict.
 
+    Parameters
+    ----------
+    fn : callable
+        The student's function.
+    fname : str
+        Its name, as the messages say it (``"forward"``).
+    where : str
+        The inputs, as the messages say them (``"for q = (0, 0)"``).
+    *args
+        Passed to ``fn``.
+    helpers : mapping, optional
+        Names in the student's globals to stand in for during the call, e.g.
+        ``{"is_local_minimum": reference}``, so that an exercise built on an earlier one is
+        graded on its own.
+    forbidden : iterable of (object, attribute name), optional
+        Library calls the exercise asks the student not to use, e.g. ``[(Arm, "forward")]``;
+        using one fails the check with a sentence saying so (the library may still use them).
 
-@contextmanager
-def _time_limit(seconds: float | None) -> Iterator[None]:
-    usable = (
-        seconds is not None
-        and seconds > 0
-        and hasattr(signal, "setitimer")
-        and threading.current_thread() is threading.main_thread()
-        and signal.getitimer(signal.ITIMER_REAL)[0] == 0  # someone else's timer: leave it
-    )
-    if not usable:
-        yield
-        return
+    Returns
+    -------
+    object
+        What ``fn`` returned.
 
-    def _alarm(signum: int, frame: object) -> None:
-        raise _OutOfTime
+    Raises
+    ------
+    Todo
+        ``fn`` (or a function it calls) raised ``NotImplementedError``.
+    Fail
+        ``fn`` raised, exited, ran out of the check's time budget, was interrupted or made a
+        forbidden call.
 
-    previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    Examples
+    --------
+    >>> call(lambda x: 2 * x, "double", "for x = 3", 3)
+    6
+    >>> import sys
+    >>> try:
+    ...     call(lambda: sys.exit(1), "f", "when called")
+    ... except Fail as exc:
+    ...     print(exc)
+    your f raised SystemExit: 1 when called; return a value instead of ending the program.
+    """
+    state = _state(TIME_LIMIT)
+    own_state = getattr(_local, "state", None) is None
+    if own_state:
+        _local.state = state
+    remaining = state.deadline - time.monotonic()
+    if remaining <= 0:
+        raise Fail(_out_of_time(fname, where, state))
+    capture = _Capture()
+    swap = _Swap()
+    watchdog = _Watchdog(state, remaining)
+    error: BaseException | None = None
+    value: Any = None
     try:
-        yield
+        try:
+            capture.start()
+            if helpers:
+                namespace = getattr(fn, "__globals__", None)
+                if isinstance(namespace, dict):
+                    for name, helper in helpers.items():
+                        swap.set(namespace, name, helper, mapping=True)
+            _forbid(swap, fn, forbidden, state)
+            watchdog.arm(sys._getframe())
+            try:
+                value = fn(*args)
+            finally:
+                watchdog.disarm()
+        except BaseException as exc:  # everything the student's code can do, even a stop
+            watchdog.disarm()
+            error = exc
+        finally:
+            swap.restore()
+            output = capture.stop()
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        if own_state:
+            _local.state = None
+    if output:
+        state_output = getattr(_local, "output", None)
+        if state_output is not None and output not in state_output:
+            state_output.append(output)
+    if error is None:
+        if not isinstance(value, (type(None), bool, int, float, str)):
+            if not any(value is a for a in args):
+                state.returned.append((fname, where, value))
+        elif value is None:
+            state.returned.append((fname, where, None))
+        return value
+    return _verdict_of(error, fn, fname, where, state)
+
+
+def _verdict_of(error: BaseException, fn: Any, fname: str, where: str, state: _State) -> Any:
+    if state.forbidden_used is not None:
+        used, state.forbidden_used = state.forbidden_used, None
+        raise Fail(
+            f"your {fname} calls `{used}` {where}; the exercise asks you to write that part "
+            "yourself, not to call the library."
+        ) from None
+    if isinstance(error, _OutOfTime):
+        raise Fail(_out_of_time(fname, where, state)) from None
+    if isinstance(error, _Interrupted):
+        raise Fail(
+            f"the check was stopped (Kernel > Interrupt) while your {fname} was running {where}; "
+            "if it was stuck, look for a loop that never ends."
+        ) from None
+    if isinstance(error, NotImplementedError):
+        raise Todo(fname) from None
+    detail = clean(str(error))
+    said = f"your {fname} raised {type(error).__name__}{': ' + detail if detail else ''} {where}"
+    if isinstance(error, SystemExit):
+        raise Fail(said + "; return a value instead of ending the program.") from None
+    if isinstance(error, (KeyboardInterrupt, GeneratorExit)) or not isinstance(error, Exception):
+        raise Fail(said + "; return a value instead.") from None
+    raise Fail(said + ".") from None
+
+
+def _out_of_time(fname: str, where: str, state: _State) -> str:
+    return (
+        f"your {fname} did not finish within {state.budget:g} s (the time all of this "
+        f"check's calls may take together) {where}; look for a loop that never ends, or "
+        "one that does far more work than needed."
+    )
 
 
 _ADDRESS = re.compile(r" at 0x[0-9a-fA-F]+")
 
 
 def clean(text: str, limit: int = 160) -> str:
+    """One line, no memory addresses, at most ``limit`` characters.
+
+    Examples
+    --------
+    >>> clean("<function f at 0x7f3a>  returned\\n  None")
+    '<function f> returned None'
+    """
     text = _ADDRESS.sub("", " ".join(str(text).split()))
     return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def call(fn: Callable[..., Any], fname: str, where: str, *args: Any) -> Any:
-    """Call the student's ``fn(*args)``; turn every way it can go wrong into a message."""
-    try:
-        with _time_limit(TIME_LIMIT):
-            return fn(*args)
-    except NotImplementedError:
-        raise Todo(fname) from None
-    except _OutOfTime:
-        raise Fail(
-            f"your {fname} did not finish within {TIME_LIMIT:g} s {where}; look for a loop "
-            "that never ends."
-        ) from None
-    except Exception as exc:  # the student's bug, reported without a traceback
-        detail = clean(str(exc))
-        raise Fail(
-            f"your {fname} raised {type(exc).__name__}{': ' + detail if detail else ''} {where}."
-        ) from None
 
 
 def show(value: Any) -> str:
@@ -295,42 +569,154 @@ def as_bool(value: Any, fname: str, where: str) -> bool:
     )
 
 
-def check(name: str) -> Callable[[Callable[..., str]], Callable[..., CheckResult]]:
-    """Make ``body(answer) -> pass message`` (raising Todo / Fail) a check."""
+def _student_value(error: BaseException, state: _State) -> tuple[str, str, Any] | None:
+    """The student's returned value that ``error`` (raised in the check's code) came from."""
+    if not state.returned:
+        return None
+    values = state.returned
+    if isinstance(error, AttributeError):
+        obj = getattr(error, "obj", None)
+        for record in reversed(values):
+            if record[2] is obj or (obj is None and record[2] is None and "NoneType" in str(error)):
+                return record
+    last = values[-1]
+    if last[2] is None and "NoneType" in str(error):
+        return last
+    tb = error.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        module = frame.f_globals.get("__name__", "")
+        ours = module == "course_lib" or module.startswith("course_lib.")
+        if ours:  # the failing line of the check's own code: does it use a returned value?
+            import linecache
 
-    def decorate(body: Callable[..., str]) -> Callable[..., CheckResult]:
+            line = linecache.getline(frame.f_code.co_filename, tb.tb_lineno)
+            names = set(re.findall(r"[A-Za-z_]\w*", line))
+            candidates = [v for k, v in frame.f_locals.items() if k in names]
+        else:  # numpy or the standard library, handed a returned value
+            candidates = list(frame.f_locals.values())
+        for record in reversed(values):
+            if record[2] is not None and any(c is record[2] for c in candidates):
+                return record
+        tb = tb.tb_next
+    return None
+
+
+def check(
+    name: str, *, time_limit: float | None = None
+) -> Callable[[Callable[_P, str]], Callable[_P, CheckResult]]:
+    """Make a check of a *body* that takes the student's function and returns a sentence.
+
+    The body calls the student's function through :func:`call`, raises :class:`Fail` with
+    one sentence when the answer is wrong and returns the pass message; the decorated check
+    returns a :class:`CheckResult` instead (``"todo"`` when :func:`call` met the stub). In
+    strict mode (under a grader, see :func:`strict`) a check that does not pass raises
+    :class:`CheckFailed`. What the student's code printed or warned is in ``result.output``.
+
+    Parameters
+    ----------
+    name : str
+        The exercise's name, shown in the verdict.
+    time_limit : float, optional
+        Seconds all calls of the student's code in one run of the check may take together;
+        :data:`TIME_LIMIT` (read when the check runs) by default.
+
+    Returns
+    -------
+    callable
+        The decorator: ``body(answer) -> str`` becomes ``check(answer) -> CheckResult``.
+
+    Examples
+    --------
+    >>> @check("double")
+    ... def check_double(double):
+    ...     if call(double, "double", "for x = 2", 2) != 4:
+    ...         raise Fail("for x = 2 your double did not return 4.")
+    ...     return "your double doubles."
+    >>> check_double(lambda x: x + x)
+    [double] Correct: Your double doubles.
+    >>> check_double(lambda x: x * x + 1).message
+    'For x = 2 your double did not return 4.'
+    >>> import inspect
+    >>> inspect.signature(check_double).return_annotation.__name__
+    'CheckResult'
+    """
+
+    def decorate(body: Callable[_P, str]) -> Callable[_P, CheckResult]:
         @functools.wraps(body)
-        def check(answer: Any) -> CheckResult:
+        def run_check(*args: _P.args, **kwargs: _P.kwargs) -> CheckResult:
+            outer_state = getattr(_local, "state", None)
+            outer_output = getattr(_local, "output", None)
+            state = _State(TIME_LIMIT if time_limit is None else time_limit)
+            _local.state, _local.output = state, []
+            capture = _Capture()  # the check's own code must not write to stderr either
+            capture.start()
             try:
-                text = body(answer)
-                result = CheckResult(name, "passed", text[:1].upper() + text[1:])
-            except Todo:
-                result = CheckResult(
-                    name,
-                    "todo",
-                    f"`{name}` still raises NotImplementedError (itself or in a function it "
-                    "calls); replace that line with your code, then run its cell and this "
-                    "one again.",
-                )
-            except Fail as exc:
-                text = str(exc)
-                result = CheckResult(name, "failed", text[:1].upper() + text[1:])
-            except Exception as exc:  # a bug in the check: say so, still no traceback
-                result = CheckResult(
-                    name,
-                    "failed",
-                    f"The check itself failed ({type(exc).__name__}: {clean(str(exc))}). "
-                    "This is a bug in course_lib, not in your answer; please tell your "
-                    "instructor.",
-                )
+                result = _run(name, body, args, kwargs, state)
+            finally:
+                capture.stop()
+                student_output = "\n".join(_local.output)
+                _local.state, _local.output = outer_state, outer_output
+            if student_output:
+                result = CheckResult(result.name, result.state, result.message, student_output)
             if strict() and not result.passed:
                 raise CheckFailed(result)
             return result
 
-        return check
+        signature = inspect.signature(body)
+        run_check.__signature__ = signature.replace(  # type: ignore[attr-defined]
+            return_annotation=CheckResult
+        )
+        run_check.__annotations__ = {**body.__annotations__, "return": "CheckResult"}
+        return run_check
 
     return decorate
 
 
+def _run(name: str, body: Callable[..., str], args: Any, kwargs: Any, state: _State) -> CheckResult:
+    try:
+        text = body(*args, **kwargs)
+        if not isinstance(text, str):
+            raise TypeError(f"the check's body returned {type(text).__name__}, not a sentence")
+        return CheckResult(name, "passed", text[:1].upper() + text[1:])
+    except Todo:
+        return CheckResult(
+            name,
+            "todo",
+            f"`{name}` still raises NotImplementedError (itself or in a function it "
+            "calls); replace that line with your code, then run its cell and this "
+            "one again.",
+        )
+    except Fail as exc:
+        text = str(exc)
+        return CheckResult(name, "failed", text[:1].upper() + text[1:])
+    except Exception as exc:
+        slip = _student_value(exc, state)
+        if slip is not None:  # the check could not use what the student returned
+            fname, where, value = slip
+            return CheckResult(
+                name,
+                "failed",
+                f"Your {fname} returned {show(value)} {where}, which is not what the exercise "
+                f"asks for: the check could not use it ({type(exc).__name__}: "
+                f"{clean(str(exc), 100)}). Check what your function should return."
+                + returned_none(value),
+            )
+        return CheckResult(  # a bug in the check: say so, still no traceback
+            name,
+            "failed",
+            f"The check itself failed ({type(exc).__name__}: {clean(str(exc))}). "
+            "This is a bug in course_lib, not in your answer; please tell your "
+            "instructor.",
+        )
+
+
 def close(got: NDArray | float, expected: NDArray | float, scale: float = 1.0) -> bool:
+    """True when ``got`` equals ``expected`` to rounding (relative 1e-7, absolute 1e-9 * scale).
+
+    Examples
+    --------
+    >>> close(0.1 + 0.2, 0.3), close(1.0, 1.001)
+    (True, False)
+    """
     return bool(np.allclose(got, expected, rtol=1e-7, atol=1e-9 * max(scale, 1.0)))

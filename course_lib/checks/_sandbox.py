@@ -1,0 +1,351 @@
+"""Running a student's function under guard: a time budget, output capture, swapped names.
+
+The private half of :mod:`course_lib.checks.harness` (which is what checks use): a watchdog
+that stops the student's call when the check's budget is spent or on Kernel > Interrupt, in a
+way a bare ``except:`` cannot swallow; a capture of prints, stderr, file descriptors 1 and 2
+and warnings; and temporary replacements in the student's globals and library attributes.
+"""
+
+from __future__ import annotations
+
+import _thread
+import ctypes
+import functools
+import io
+import os
+import re
+import signal
+import sys
+import tempfile
+import threading
+import time
+import warnings
+from collections.abc import Iterable
+from typing import Any
+
+
+class _Stop(BaseException):  # BaseException: a student's `except Exception` can't eat it
+    pass
+
+
+class _OutOfTime(_Stop):
+    pass
+
+
+class _Interrupted(_Stop):
+    pass
+
+
+class _Forbidden(_Stop):
+    pass
+
+
+class _State:
+    """One check's bookkeeping: its deadline, the student's call in progress, what it returned."""
+
+    def __init__(self, budget: float) -> None:
+        self.budget = budget
+        self.deadline = time.monotonic() + budget
+        self.lock = threading.Lock()
+        self.active = False  # inside the student's function
+        self.stopping: type[_Stop] | None = None  # raise this on every line from now on
+        self.call_frame: Any = None
+        self.returned: list[tuple[str, str, Any]] = []
+        self.forbidden_used: str | None = None
+
+
+_local = threading.local()
+
+
+def _state(default_budget: float) -> _State:
+    state = getattr(_local, "state", None)
+    return state if state is not None else _State(default_budget)
+
+
+def _trace_from(frame: Any, state: _State) -> None:
+    """Make every frame from ``frame`` up to the student's call raise ``state.stopping``."""
+    chain = []
+    while frame is not None and frame is not state.call_frame:
+        chain.append(frame)
+        frame = frame.f_back
+    if frame is None:  # not inside the student's call: nothing to stop
+        return
+    for f in chain:
+        f.f_trace = _line_tracer
+    sys.settrace(_new_frame_tracer)
+
+
+#: Code files whose frames a stop never raises in: the harness itself cleans up there.
+_SAFE_FILES = {__file__, __file__.replace("_sandbox.py", "harness.py"), threading.__file__}
+
+
+def _line_tracer(frame: Any, event: str, arg: Any) -> Any:
+    state = getattr(_local, "state", None)
+    stop = state.stopping if state is not None and state.active else None
+    if stop is None or frame.f_code.co_filename in _SAFE_FILES:
+        return None
+    if event == "line":
+        if threading.current_thread() is threading.main_thread():
+            # Not raised here: CPython turns tracing off when a tracer raises. Our SIGINT
+            # handler raises it in the student's frame instead, and tracing stays on, so
+            # every line raises again however the student's handlers are nested.
+            _thread.interrupt_main(signal.SIGINT)
+            return _line_tracer
+        raise stop  # another thread: raised here, and repeated by the watchdog thread
+    return _line_tracer
+
+
+def _new_frame_tracer(frame: Any, event: str, arg: Any) -> Any:
+    state = getattr(_local, "state", None)
+    stop = state.stopping if state is not None and state.active else None
+    if stop is None or frame.f_code.co_filename in _SAFE_FILES:
+        return None
+    raise stop
+
+
+#: Seconds between repeated stops once the budget is spent (each breaks one enclosing handler).
+_REPEAT = 0.02
+
+
+class _Watchdog:
+    """Stop the student's call at the check's deadline or on Kernel > Interrupt.
+
+    In the main thread (with ``SIGALRM``) a signal raises the stop and then repeats every
+    :data:`_REPEAT` seconds; elsewhere a watchdog thread raises it in the student's thread
+    (``PyThreadState_SetAsyncExc``) and repeats it. Between repeats every line of the student's
+    frames raises it too. A ``try``/``except`` that swallows one stop meets the next, so the
+    student's code unwinds however its handlers are nested.
+    """
+
+    def __init__(self, state: _State, seconds: float) -> None:
+        self.state = state
+        self.seconds = max(seconds, 1e-3)
+        self.main = threading.current_thread() is threading.main_thread()
+        self.alarm = (
+            self.main
+            and hasattr(signal, "setitimer")
+            and signal.getitimer(signal.ITIMER_REAL)[0] == 0  # someone else's timer: leave it
+        )
+        self.done = threading.Event()
+        self.watcher: threading.Thread | None = None
+        self.previous: dict[int, Any] = {}
+        self.trace = sys.gettrace()
+        self.thread_id = threading.get_ident()
+        self.injected = False
+
+    def _fire(self, kind: type[_Stop], frame: Any) -> None:
+        state = self.state
+        if not state.active:
+            if kind is _OutOfTime:
+                state.deadline = min(state.deadline, time.monotonic())
+            return
+        if state.stopping is None:
+            state.stopping = kind
+            if self.alarm:  # keep stopping until the student's code has unwound
+                signal.setitimer(signal.ITIMER_REAL, _REPEAT, _REPEAT)
+        if frame is not None and frame.f_code.co_filename in _SAFE_FILES:
+            _thread.interrupt_main(signal.SIGINT)  # raise it in the student's frame instead
+            return
+        _trace_from(frame, state)
+        raise state.stopping
+
+    def _on_alarm(self, signum: int, frame: Any) -> None:
+        self._fire(_OutOfTime, frame)
+
+    def _on_interrupt(self, signum: int, frame: Any) -> None:
+        self._fire(_Interrupted, frame)
+
+    def _watch(self) -> None:  # the watchdog thread: no signals here
+        state = self.state
+        if self.done.wait(self.seconds):
+            return
+        while True:
+            with state.lock:
+                if not state.active:
+                    return
+                if state.stopping is None:
+                    state.stopping = _OutOfTime
+                frame = sys._current_frames().get(self.thread_id)
+                chain = []
+                while frame is not None and frame is not state.call_frame:
+                    chain.append(frame)
+                    frame = frame.f_back
+                if frame is not None:  # the student's frames raise on their next line
+                    for f in chain:
+                        f.f_trace = _line_tracer
+                    self.injected = _async_raise(self.thread_id, state.stopping) or self.injected
+            if self.done.wait(_REPEAT):
+                return
+
+    def arm(self, call_frame: Any) -> None:
+        state = self.state
+        state.call_frame = call_frame
+        if self.main:
+            self.previous[signal.SIGINT] = signal.signal(signal.SIGINT, self._on_interrupt)
+        if self.alarm:
+            self.previous[signal.SIGALRM] = signal.signal(signal.SIGALRM, self._on_alarm)
+            signal.setitimer(signal.ITIMER_REAL, self.seconds)
+        else:
+            sys.settrace(_new_frame_tracer)  # so that frames can be made to stop later
+            self.watcher = threading.Thread(target=self._watch, daemon=True)
+            self.watcher.start()
+        state.active = True
+
+    def disarm(self) -> None:
+        state = self.state
+        try:
+            with state.lock:
+                state.active = False
+                state.stopping = None
+            if self.injected:  # a stop sent but not yet delivered arrives here, not later
+                for _ in range(1000):
+                    pass
+        except _Stop:
+            pass
+        self.done.set()
+        sys.settrace(self.trace)
+        if self.alarm:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+        for signum, handler in self.previous.items():
+            signal.signal(signum, handler)
+        self.previous.clear()
+
+
+def _async_raise(thread_id: int, exc: type[BaseException]) -> bool:
+    """Raise ``exc`` in another thread at its next bytecode (never called with NULL: in
+    CPython 3.11 clearing leaves the interpreter's pending flag set for good)."""
+    try:
+        set_async = ctypes.pythonapi.PyThreadState_SetAsyncExc
+    except AttributeError:  # pragma: no cover - not CPython: the line tracer alone
+        return False
+    return set_async(ctypes.c_ulong(thread_id), ctypes.py_object(exc)) == 1
+
+
+class _Capture:
+    """Collect prints, writes to sys.stderr and to file descriptors 1 and 2, and warnings."""
+
+    def __init__(self) -> None:
+        self.text = io.StringIO()
+        self.saved_fds: list[tuple[int, int]] = []
+        self.file: Any = None
+
+    def start(self) -> None:
+        self.streams = sys.stdout, sys.stderr
+        for stream in (*self.streams, sys.__stdout__, sys.__stderr__):
+            _flush(stream)
+        self.warnings = warnings.catch_warnings(record=True)
+        self.log = self.warnings.__enter__()
+        warnings.simplefilter("always")
+        try:
+            self.file = tempfile.TemporaryFile(mode="w+b")
+            for fd in (1, 2):
+                self.saved_fds.append((fd, os.dup(fd)))
+                os.dup2(self.file.fileno(), fd)
+        except OSError:  # no such descriptors (pythonw, some services): Python level only
+            self.restore_fds()
+        sys.stdout = sys.stderr = self.text
+
+    def restore_fds(self) -> None:
+        for stream in (sys.__stdout__, sys.__stderr__):
+            _flush(stream)
+        for fd, saved in self.saved_fds:
+            os.dup2(saved, fd)
+            os.close(saved)
+        self.saved_fds.clear()
+
+    def stop(self) -> str:
+        sys.stdout, sys.stderr = self.streams
+        self.restore_fds()
+        self.warnings.__exit__(None, None, None)
+        printed = self.text.getvalue()
+        if self.file is not None:
+            self.file.seek(0)
+            printed += self.file.read().decode(errors="replace")
+            self.file.close()
+        lines = []
+        for w in self.log:
+            line = f"{w.category.__name__}: {_one_line(str(w.message), 300)}"
+            if line not in lines:
+                lines.append(line)
+        return _describe_output(printed, lines)
+
+
+def _flush(stream: Any) -> None:
+    try:
+        stream.flush()
+    except Exception:  # closed or odd streams: nothing to flush
+        pass
+
+
+def _describe_output(printed: str, warned: list[str], limit: int = 20) -> str:
+    parts = []
+    if printed.strip():
+        shown = printed.rstrip("\n").splitlines()
+        if len(shown) > limit:
+            shown = shown[:limit] + [f"... ({len(shown) - limit} more lines)"]
+        parts.append("Your code printed (shown here, not in the cell's error stream):")
+        parts.extend(line[:300] for line in shown)
+    if warned:
+        if len(warned) > limit:
+            warned = warned[:limit] + [f"... ({len(warned) - limit} more warnings)"]
+        parts.append("Your code warned (a warning does not cost marks, but read it):")
+        parts.extend(warned)
+    return "\n".join(parts)
+
+
+class _Swap:
+    """Temporarily replace names in the student's globals and attributes of library objects."""
+
+    def __init__(self) -> None:
+        self.undo: list[tuple[Any, str, Any, bool]] = []
+
+    def set(self, owner: Any, name: str, value: Any, *, mapping: bool = False) -> None:
+        if mapping:
+            had = name in owner
+            self.undo.append((owner, name, owner.get(name), had))
+            owner[name] = value
+        else:
+            self.undo.append((owner, name, owner.__dict__.get(name), name in owner.__dict__))
+            setattr(owner, name, value)
+
+    def restore(self) -> None:
+        for owner, name, old, had in reversed(self.undo):
+            if isinstance(owner, dict):
+                if had:
+                    owner[name] = old
+                else:
+                    owner.pop(name, None)
+            elif had:
+                setattr(owner, name, old)
+            else:
+                delattr(owner, name)
+        self.undo.clear()
+
+
+def _forbid(swap: _Swap, fn: Any, forbidden: Iterable[tuple[Any, str]], state: _State) -> None:
+    namespace = getattr(fn, "__globals__", None)
+    for owner, attr in forbidden:
+        original = getattr(owner, attr)
+        label = f"{getattr(owner, '__name__', type(owner).__name__)}.{attr}"
+
+        def refuse(*args: Any, _original: Any = original, _label: str = label, **kw: Any) -> Any:
+            caller = sys._getframe(1).f_globals.get("__name__", "")
+            if caller == "course_lib" or caller.startswith("course_lib."):
+                return _original(*args, **kw)  # the library's own use of it is fine
+            state.forbidden_used = _label
+            raise _Forbidden
+
+        swap.set(
+            owner,
+            attr,
+            refuse if not isinstance(owner, type) else functools.wraps(original)(refuse),
+        )
+        if isinstance(namespace, dict):
+            for name, value in list(namespace.items()):
+                if value is original:
+                    swap.set(namespace, name, refuse, mapping=True)
+
+
+def _one_line(text: str, limit: int) -> str:
+    text = re.sub(r" at 0x[0-9a-fA-F]+", "", " ".join(text.split()))
+    return text if len(text) <= limit else text[: limit - 3] + "..."
