@@ -41,6 +41,29 @@ def stub(*args):
     raise NotImplementedError()
 
 
+#: A check written with the harness, as an instructor would (the course's own exercise
+#: checks are tested in test_checks.py); also run inside a kernel below.
+TIP_CHECK = """
+from course_lib.checks.harness import Fail, as_point, call, check, close
+from course_lib.kinematics import Arm
+
+
+@check("tip")
+def check_tip(forward):
+    arm = Arm(2.0, 1.0, base=(1.0, 1.0))
+    for a, b in [(0.0, 0.0), (0.5, 1.0), (2.0, -1.0)]:
+        where = f"for alpha = {a}, beta = {b}"
+        got = as_point(call(forward, "forward", where, arm, a, b), "forward", where)
+        expected = arm.forward(a, b)[1]
+        if not close(got, expected):
+            raise Fail(f"{where} your forward returned {tuple(got)}; expected {tuple(expected)}.")
+    return "your forward is right."
+"""
+_namespace: dict = {}
+exec(TIP_CHECK, _namespace)
+check_tip = _namespace["check_tip"]
+
+
 def clean_env(**extra: str) -> dict[str, str]:
     env = {k: v for k, v in os.environ.items() if k not in GRADER_VARIABLES}
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
@@ -185,10 +208,10 @@ def run_notebook(cells: list[str], env: dict[str, str], tmp_path: Path) -> nbfor
 def test_in_a_kernel_a_check_shows_display_data_and_nothing_on_stderr(tmp_path):
     nb = run_notebook(
         [
-            "from course_lib import checks",
+            TIP_CHECK,
             NOISY_FORWARD,
-            "checks.check_forward(forward)",
-            "checks.check_forward(stub)",
+            "check_tip(forward)",
+            "check_tip(stub)",
         ],
         {},
         tmp_path,
@@ -200,7 +223,7 @@ def test_in_a_kernel_a_check_shows_display_data_and_nothing_on_stderr(tmp_path):
         assert kinds == ["display_data"], cell.outputs  # no execute_result, no stderr stream
         assert "text/html" in cell.outputs[0].data
     passed = nb.cells[2].outputs[0].data["text/plain"]
-    assert passed.startswith("[forward] Correct")
+    assert passed.startswith("[tip] Correct")
     assert "DeprecationWarning: this way is deprecated" in passed
     assert "tip for" in passed and "straight to fd 2" in passed
     assert "course-check-output" in nb.cells[2].outputs[0].data["text/html"]
@@ -210,11 +233,11 @@ def test_in_a_kernel_a_check_shows_display_data_and_nothing_on_stderr(tmp_path):
 def test_under_nbgrader_autograde_a_kernel_fails_only_the_cells_that_do_not_pass(tmp_path):
     nb = run_notebook(
         [
-            "from course_lib import checks",
+            TIP_CHECK,
             NOISY_FORWARD,
             "import os\nos.environ['COURSE_CHECKS_STRICT'] = '0'",  # the student tries
-            "checks.check_forward(forward)",
-            "checks.check_forward(stub)",
+            "check_tip(forward)",
+            "check_tip(stub)",
         ],
         {"NBGRADER_EXECUTION": "autograde"},
         tmp_path,
@@ -227,7 +250,7 @@ def test_under_nbgrader_autograde_a_kernel_fails_only_the_cells_that_do_not_pass
 
 
 def test_the_result_still_has_its_attributes_and_a_display_hook():
-    r = checks.check_forward(forward)
+    r = check_tip(forward)
     assert (r.passed, r.state, r.output) == (True, "passed", "")
     assert callable(r._ipython_display_)
 
@@ -248,7 +271,7 @@ def test_output_of_the_students_code_is_captured_into_the_verdict(capfd):
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a warning that escaped would now raise
-        result = checks.check_forward(noisy_forward)
+        result = check_tip(noisy_forward)
     out, err = capfd.readouterr()
     assert (out, err) == ("", "")
     assert result.passed, result
@@ -268,7 +291,7 @@ def test_a_failing_noisy_answer_still_fails_with_its_output(capfd):
         print("trying")
         return 0.0, 0.0
 
-    result = checks.check_forward(noisy_wrong)
+    result = check_tip(noisy_wrong)
     assert result.state == "failed" and "trying" in result.output
     assert capfd.readouterr() == ("", "")
 
@@ -310,7 +333,7 @@ def test_the_module_time_limit_is_read_when_the_check_runs(monkeypatch):
         while True:
             pass
 
-    result = checks.check_forward(forever)
+    result = check_tip(forever)
     assert "did not finish within 0.3 s" in result.message
 
 
@@ -429,7 +452,7 @@ def test_after_a_check_the_process_state_is_restored():
     assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGALRM)) == handlers
     assert (sys.stdout, sys.stderr) == streams and sys.gettrace() is trace
     assert signal.getitimer(signal.ITIMER_REAL)[0] == 0
-    assert checks.check_forward(forward).passed  # and the next check runs normally
+    assert check_tip(forward).passed  # and the next check runs normally
 
 
 # --------------------------------------------------------------------------------------
@@ -451,7 +474,7 @@ def test_exits_from_student_code_are_reported_as_the_students(raise_it, name):
     def answer(arm, alpha, beta):
         raise_it()
 
-    result = checks.check_forward(answer)
+    result = check_tip(answer)
     assert result.state == "failed"
     assert f"Your forward raised {name}" in result.message
     assert "bug in course_lib" not in result.message
@@ -555,7 +578,7 @@ def test_a_decorated_check_says_it_returns_a_check_result():
 def test_strict_failure_carries_the_result(monkeypatch):
     monkeypatch.setattr(harness, "_STRICT_REASON", "COURSE_CHECKS_STRICT=1")
     with pytest.raises(CheckFailed) as info:
-        checks.check_forward(stub)
+        check_tip(stub)
     assert info.value.result.state == "todo"
     assert info.value._render_traceback_() == [f"CheckFailed: {info.value.result}"]
 
