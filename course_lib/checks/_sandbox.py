@@ -12,6 +12,7 @@ import _thread
 import ctypes
 import functools
 import io
+import linecache
 import os
 import re
 import signal
@@ -349,3 +350,34 @@ def _forbid(swap: _Swap, fn: Any, forbidden: Iterable[tuple[Any, str]], state: _
 def _one_line(text: str, limit: int) -> str:
     text = re.sub(r" at 0x[0-9a-fA-F]+", "", " ".join(text.split()))
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _student_value(error: BaseException, state: _State) -> tuple[str, str, Any] | None:
+    """The student's returned value that ``error`` (raised in the check's code) came from."""
+    if not state.returned:
+        return None
+    values = state.returned
+    if isinstance(error, AttributeError):
+        obj = getattr(error, "obj", None)
+        for record in reversed(values):
+            if record[2] is obj or (obj is None and record[2] is None and "NoneType" in str(error)):
+                return record
+    last = values[-1]
+    if last[2] is None and "NoneType" in str(error):
+        return last
+    tb = error.__traceback__
+    while tb is not None:
+        frame = tb.tb_frame
+        module = frame.f_globals.get("__name__", "")
+        ours = module == "course_lib" or module.startswith("course_lib.")
+        if ours:  # the failing line of the check's own code: does it use a returned value?
+            line = linecache.getline(frame.f_code.co_filename, tb.tb_lineno)
+            names = set(re.findall(r"[A-Za-z_]\w*", line))
+            candidates = [v for k, v in frame.f_locals.items() if k in names]
+        else:  # numpy or the standard library, handed a returned value
+            candidates = list(frame.f_locals.values())
+        for record in reversed(values):
+            if record[2] is not None and any(c is record[2] for c in candidates):
+                return record
+        tb = tb.tb_next
+    return None

@@ -118,6 +118,7 @@ from ._sandbox import (
     _OutOfTime,
     _State,
     _state,
+    _student_value,
     _Swap,
     _Watchdog,
 )
@@ -471,7 +472,13 @@ def clean(text: str, limit: int = 160) -> str:
 
 
 def show(value: Any) -> str:
-    """A short, address-free description of what a student's function returned."""
+    """A short, address-free description of what a student's function returned.
+
+    Examples
+    --------
+    >>> show(None), show(np.array([1.5, 2.0])), show(np.zeros((3, 3))), show((1, "a"))
+    ('None', 'array([1.5, 2])', 'an array of shape (3, 3)', "(1, 'a')")
+    """
     if value is None:
         return "None"
     if isinstance(value, (bool, np.bool_)):
@@ -495,33 +502,72 @@ def show(value: Any) -> str:
 
 
 def num(x: float) -> str:
+    """A number in at most four significant digits, ``-0`` and rounding noise removed.
+
+    Examples
+    --------
+    >>> num(0.1 + 0.2), num(-1e-12), num(123456.0), num(float("inf"))
+    ('0.3', '0', '1.235e+05', 'inf')
+    """
     if not math.isfinite(x):
         return str(x)
     return f"{round(x, 9) + 0.0:.4g}"
 
 
 def vec(v: Any) -> str:
+    """A vector as ``(x, y, ...)`` with :func:`num` entries.
+
+    >>> vec([0.5, 2])
+    '(0.5, 2)'
+    """
     return "(" + ", ".join(num(float(c)) for c in np.ravel(v)) + ")"
 
 
 def deg(a: float) -> str:
+    """An angle given in radians, shown in degrees.
+
+    >>> deg(math.pi / 6)
+    '30°'
+    """
     return f"{round(math.degrees(a), 6) + 0.0:.4g}°"
 
 
 def config(q: Any) -> str:
+    """A configuration in radians and degrees.
+
+    >>> config([0, math.pi / 2])
+    '(alpha, beta) = (0, 1.571) rad = (0°, 90°)'
+    """
     a, b = (float(c) for c in np.ravel(q))
     return f"(alpha, beta) = ({num(a)}, {num(b)}) rad = ({deg(a)}, {deg(b)})"
 
 
 def arm_text(arm: Arm) -> str:
+    """An arm as a message names it.
+
+    >>> arm_text(Arm(35, 35, base=(50, 10)))
+    'Arm(35, 35, base=(50, 10))'
+    """
     return f"Arm({arm.l1:g}, {arm.l2:g}, base=({arm.base[0]:g}, {arm.base[1]:g}))"
 
 
 def returned_none(value: Any) -> str:
+    """The hint for a function that returned None (nothing otherwise).
+
+    >>> returned_none(None), returned_none(0)
+    (' Did you forget `return`?', '')
+    """
     return " Did you forget `return`?" if value is None else ""
 
 
 def need_function(answer: Any, fname: str) -> None:
+    """Raise :class:`Fail` unless the student passed a function (not its result).
+
+    >>> need_function(3.5, "forward")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    course_lib.checks.harness.Fail: pass your function itself, ... not its result; got 3.5.
+    """
     if not callable(answer):
         raise Fail(
             f"pass your function itself, `check_{fname}({fname})`, not its result; "
@@ -530,6 +576,11 @@ def need_function(answer: Any, fname: str) -> None:
 
 
 def as_point(value: Any, fname: str, where: str, what: str = "a pair (x, y)") -> NDArray:
+    """What the student returned as a finite pair, or :class:`Fail` saying what it was.
+
+    >>> as_point((1, 2), "forward", "for alpha = 0")
+    array([1., 2.])
+    """
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -544,6 +595,11 @@ def as_point(value: Any, fname: str, where: str, what: str = "a pair (x, y)") ->
 
 
 def as_number(value: Any, fname: str, where: str, what: str = "a number") -> float:
+    """What the student returned as a finite number, or :class:`Fail` saying what it was.
+
+    >>> as_number(np.float32(0.5), "length", "for the path")
+    0.5
+    """
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -559,6 +615,11 @@ def as_number(value: Any, fname: str, where: str, what: str = "a number") -> flo
 
 
 def as_bool(value: Any, fname: str, where: str) -> bool:
+    """What the student returned as a bool (a real one, not 0 or 1), or :class:`Fail`.
+
+    >>> as_bool(np.True_, "reachable", "for (1, 2)")
+    True
+    """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, np.ndarray) and value.size == 1 and value.dtype == bool:
@@ -567,39 +628,6 @@ def as_bool(value: Any, fname: str, where: str) -> bool:
         f"your {fname} returned {show(value)} {where}; expected True or False."
         + returned_none(value)
     )
-
-
-def _student_value(error: BaseException, state: _State) -> tuple[str, str, Any] | None:
-    """The student's returned value that ``error`` (raised in the check's code) came from."""
-    if not state.returned:
-        return None
-    values = state.returned
-    if isinstance(error, AttributeError):
-        obj = getattr(error, "obj", None)
-        for record in reversed(values):
-            if record[2] is obj or (obj is None and record[2] is None and "NoneType" in str(error)):
-                return record
-    last = values[-1]
-    if last[2] is None and "NoneType" in str(error):
-        return last
-    tb = error.__traceback__
-    while tb is not None:
-        frame = tb.tb_frame
-        module = frame.f_globals.get("__name__", "")
-        ours = module == "course_lib" or module.startswith("course_lib.")
-        if ours:  # the failing line of the check's own code: does it use a returned value?
-            import linecache
-
-            line = linecache.getline(frame.f_code.co_filename, tb.tb_lineno)
-            names = set(re.findall(r"[A-Za-z_]\w*", line))
-            candidates = [v for k, v in frame.f_locals.items() if k in names]
-        else:  # numpy or the standard library, handed a returned value
-            candidates = list(frame.f_locals.values())
-        for record in reversed(values):
-            if record[2] is not None and any(c is record[2] for c in candidates):
-                return record
-        tb = tb.tb_next
-    return None
 
 
 def check(
