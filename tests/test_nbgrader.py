@@ -299,6 +299,16 @@ def chained_supported() -> bool:
 def test_the_mixed_submission_scores_exactly_cell_by_cell(graded):
     want = expected(MIXED)
     got = graded["grades"]["mixed"]
+    chained = {
+        (name, check_cells(instructor(name))[exercise][0])
+        for name, kinds in MIXED.items()
+        for exercise, kind in kinds.items()
+        if kind == "chained"
+    }
+    for name, cells in want.items():  # right, wrong, noisy and stub cells: exactly
+        for grade_id, points in cells.items():
+            if (name, grade_id) not in chained:
+                assert got[name][grade_id] == points, (name, grade_id, got)
     if got != want and not chained_supported():
         pytest.xfail(
             "check_descend does not yet grade descend on its own (the reference helpers "
@@ -310,7 +320,9 @@ def test_the_mixed_submission_scores_exactly_cell_by_cell(graded):
 
 
 def test_autograde_logs_no_float_conversion(graded):
-    assert "cannot be converted to a float" not in graded["log"]
+    log = " ".join(graded["log"].split())  # nbgrader's warning spans lines
+    assert "converted to a float" not in log
+    assert "which is a list" not in log
     assert "COURSE_CHECKS_STRICT" not in graded["log"]
 
 
