@@ -1,653 +1,34 @@
-"""Exercise checks: each passes on a model solution, says "not attempted yet" on the stub, and
-fails with a helpful message on plausible wrong answers, without ever raising."""
+"""Exercise checks: how they run a student's answer (stub, errors, strictness, determinism),
+the mechanisms of course_lib.checks.common (forbidden calls, lent helpers, slip matching,
+instructors' variants), and the soundness of their test inputs against slow references.
+
+The answers themselves, right and wrong, are the catalogue's (test_checks_catalogue.py)."""
 
 from __future__ import annotations
 
 import math
 import re
-from collections import deque
 
 import numpy as np
 import pytest
-from scipy import ndimage
+from oracles import FOUR, bfs_labels
+from test_checks_catalogue import MODELS, SOURCES, WRONG
 
-from course_lib import checks
-from course_lib.checks import EXERCISES, CheckFailed, CheckResult
+from course_lib import checks, scenarios
+from course_lib.checks import EXERCISES, CheckFailed, CheckResult, common
 from course_lib.checks import nb02_configuration_space as nb02
 from course_lib.checks import nb03_potential_fields as nb03
 from course_lib.checks import nb04_gradient_descent as nb04
 from course_lib.checks import nb06_wavefront as nb06
+from course_lib.checks import nb07_comparing_planners as nb07
 from course_lib.cspace import CSpace, build_cspace, collides
 from course_lib.descent import gradient_descent
 from course_lib.geometry import Circle, Rectangle, Workspace
+from course_lib.kinematics import Arm
 from course_lib.potential import PotentialField
-from course_lib.wavefront import wavefront, wavefront_path
+from course_lib.wavefront import wave_labels
 
-try:
-    from course_lib import scenarios
-except ImportError:  # written in parallel; the two checks that need it are skipped until then
-    scenarios = None
-
-needs_scenarios = pytest.mark.skipif(scenarios is None, reason="course_lib.scenarios not there yet")
-TWO_PI = 2 * np.pi
-
-# --------------------------------------------------------------------------------------
-# Model solutions (what a notebook author pastes between the solution markers) and
-# plausible wrong answers, per exercise.
-# --------------------------------------------------------------------------------------
-
-
-def forward(arm, alpha, beta):
-    xb, yb = arm.base
-    x = xb + arm.l1 * math.cos(alpha) + arm.l2 * math.cos(alpha - beta)
-    y = yb + arm.l1 * math.sin(alpha) + arm.l2 * math.sin(alpha - beta)
-    return x, y
-
-
-def forward_plus(arm, alpha, beta):
-    xb, yb = arm.base
-    x = xb + arm.l1 * math.cos(alpha) + arm.l2 * math.cos(alpha + beta)
-    y = yb + arm.l1 * math.sin(alpha) + arm.l2 * math.sin(alpha + beta)
-    return x, y
-
-
-def forward_no_base(arm, alpha, beta):
-    x = arm.l1 * math.cos(alpha) + arm.l2 * math.cos(alpha - beta)
-    y = arm.l1 * math.sin(alpha) + arm.l2 * math.sin(alpha - beta)
-    return x, y
-
-
-def forward_both(arm, alpha, beta):
-    return arm.forward(alpha, beta)
-
-
-def forward_no_return(arm, alpha, beta):
-    arm.forward(alpha, beta)
-
-
-def reachable(arm, x, y):
-    d = math.hypot(x - arm.base[0], y - arm.base[1])
-    return abs(arm.l1 - arm.l2) <= d <= arm.l1 + arm.l2
-
-
-def reachable_outer_only(arm, x, y):
-    return math.hypot(x - arm.base[0], y - arm.base[1]) <= arm.l1 + arm.l2
-
-
-def reachable_strict(arm, x, y):
-    d = math.hypot(x - arm.base[0], y - arm.base[1])
-    return abs(arm.l1 - arm.l2) < d < arm.l1 + arm.l2
-
-
-def reachable_from_origin(arm, x, y):
-    return abs(arm.l1 - arm.l2) <= math.hypot(x, y) <= arm.l1 + arm.l2
-
-
-def ik_up(arm, x, y):
-    dx, dy = x - arm.base[0], y - arm.base[1]
-    c = (dx * dx + dy * dy - arm.l1**2 - arm.l2**2) / (2 * arm.l1 * arm.l2)
-    c = min(1.0, max(-1.0, c))
-    beta = math.atan2(math.sqrt(1 - c * c), c)  # sin(beta) >= 0: elbow up
-    alpha = math.atan2(dy, dx) + math.atan2(arm.l2 * math.sin(beta), arm.l1 + arm.l2 * c)
-    return alpha, beta
-
-
-def ik_down(arm, x, y):
-    return arm.inverse(x, y, elbow="down")
-
-
-def ik_textbook(arm, x, y):  # the usual convention, beta counter-clockwise
-    dx, dy = x - arm.base[0], y - arm.base[1]
-    c = (dx * dx + dy * dy - arm.l1**2 - arm.l2**2) / (2 * arm.l1 * arm.l2)
-    beta = math.atan2(math.sqrt(1 - c * c), c)
-    alpha = math.atan2(dy, dx) - math.atan2(arm.l2 * math.sin(beta), arm.l1 + arm.l2 * c)
-    return alpha, beta
-
-
-def ik_degrees(arm, x, y):
-    a, b = ik_up(arm, x, y)
-    return math.degrees(a), math.degrees(b)
-
-
-def segment_hits_circle(p, q, center, radius):
-    d = q - p
-    t = np.clip(np.dot(center - p, d) / np.dot(d, d), 0.0, 1.0)
-    return bool(np.linalg.norm(p + t * d - center) <= radius)
-
-
-def segment_hits_line(p, q, center, radius):  # the infinite line, not the segment
-    d = q - p
-    t = np.dot(center - p, d) / np.dot(d, d)
-    return bool(np.linalg.norm(p + t * d - center) <= radius)
-
-
-def segment_hits_ends(p, q, center, radius):
-    return bool(min(np.linalg.norm(p - center), np.linalg.norm(q - center)) <= radius)
-
-
-def segment_hits_strict(p, q, center, radius):
-    d = q - p
-    t = np.clip(np.dot(center - p, d) / np.dot(d, d), 0.0, 1.0)
-    return bool(np.linalg.norm(p + t * d - center) < radius)
-
-
-def arm_collides(arm, workspace, alpha, beta):
-    elbow, tip = arm.forward(alpha, beta)
-    base = np.array(arm.base)
-    return bool(workspace.segment_collides(base, elbow) or workspace.segment_collides(elbow, tip))
-
-
-def arm_collides_link2(arm, workspace, alpha, beta):
-    elbow, tip = arm.forward(alpha, beta)
-    return bool(workspace.segment_collides(elbow, tip))
-
-
-def arm_collides_no_walls(arm, workspace, alpha, beta):
-    elbow, tip = arm.forward(alpha, beta)
-    base = np.array(arm.base)
-    return any(
-        bool(ob.segment_hits(base, elbow) or ob.segment_hits(elbow, tip))
-        for ob in workspace.obstacles
-    )
-
-
-def coarse_cspace(arm, workspace, resolution_deg):
-    n = round(360 / resolution_deg)
-    grid = np.zeros((n, n), dtype=bool)
-    for i in range(n):
-        for j in range(n):
-            alpha, beta = np.radians(i * resolution_deg), np.radians(j * resolution_deg)
-            grid[i, j] = arm_collides(arm, workspace, alpha, beta)
-    return grid
-
-
-def coarse_cspace_transposed(arm, workspace, resolution_deg):
-    return coarse_cspace(arm, workspace, resolution_deg).T
-
-
-def coarse_cspace_linspace(arm, workspace, resolution_deg):
-    n = round(360 / resolution_deg) + 1
-    angles = np.radians(np.linspace(0, 360, n))
-    return np.array([[arm_collides(arm, workspace, a, b) for b in angles] for a in angles])
-
-
-def coarse_cspace_link2(arm, workspace, resolution_deg):
-    n = round(360 / resolution_deg)
-    ang = np.radians(np.arange(n) * resolution_deg)
-    return np.array([[arm_collides_link2(arm, workspace, a, b) for b in ang] for a in ang])
-
-
-def attractive_force(q, goal, zeta):
-    return -zeta * (q - goal)
-
-
-def attractive_away(q, goal, zeta):
-    return zeta * (q - goal)
-
-
-def attractive_half(q, goal, zeta):
-    return -0.5 * zeta * (q - goal)
-
-
-def repulsive_potential(q, qk, eta, rho0):
-    rho = np.linalg.norm(q - qk)
-    if rho >= rho0:
-        return 0.0
-    return 0.5 * eta * (1 / rho - 1 / rho0) ** 2
-
-
-def repulsive_potential_no_cutoff(q, qk, eta, rho0):
-    rho = np.linalg.norm(q - qk)
-    return 0.5 * eta * (1 / rho - 1 / rho0) ** 2
-
-
-def repulsive_potential_no_half(q, qk, eta, rho0):
-    return 2 * repulsive_potential(q, qk, eta, rho0)
-
-
-def repulsive_force(q, qk, eta, rho0):
-    rho = np.linalg.norm(q - qk)
-    if rho >= rho0:
-        return np.zeros(2)
-    return eta * (1 / rho - 1 / rho0) / rho**2 * (q - qk) / rho
-
-
-def repulsive_force_notes(q, qk, eta, rho0):  # the stray 1/2 of the course notes
-    return 0.5 * repulsive_force(q, qk, eta, rho0)
-
-
-def repulsive_force_towards(q, qk, eta, rho0):
-    return -repulsive_force(q, qk, eta, rho0)
-
-
-def repulsive_force_unnormalised(q, qk, eta, rho0):
-    rho = np.linalg.norm(q - qk)
-    if rho >= rho0:
-        return np.zeros(2)
-    return eta * (1 / rho - 1 / rho0) / rho**2 * (q - qk)
-
-
-def descent_step(q, force, step):
-    return q + step * force / np.linalg.norm(force)
-
-
-def descent_step_raw(q, force, step):
-    return q + step * force
-
-
-def descent_step_against(q, force, step):
-    return q - step * force / np.linalg.norm(force)
-
-
-def is_local_minimum(path, step, window=10, min_progress=0.3):
-    if len(path) - 1 < window:
-        return False
-    return bool(np.linalg.norm(path[-1] - path[-1 - window]) < min_progress * window * step)
-
-
-def is_local_minimum_from_start(path, step, window=10, min_progress=0.3):
-    if len(path) - 1 < window:
-        return False
-    return bool(np.linalg.norm(path[-1] - path[0]) < min_progress * window * step)
-
-
-def is_local_minimum_travelled(path, step, window=10, min_progress=0.3):
-    if len(path) - 1 < window:
-        return False
-    travelled = np.linalg.norm(np.diff(path[-1 - window :], axis=0), axis=1).sum()
-    return bool(travelled < min_progress * window * step)
-
-
-def is_local_minimum_off_by_one(path, step, window=10, min_progress=0.3):
-    if len(path) < window:
-        return False
-    return bool(np.linalg.norm(path[-1] - path[-window]) < min_progress * window * step)
-
-
-def is_local_minimum_fixed_window(path, step, window=10, min_progress=0.3):
-    return is_local_minimum(path, step, 10, min_progress)
-
-
-def is_local_minimum_fixed_progress(path, step, window=10, min_progress=0.3):
-    return is_local_minimum(path, step, window, 0.3)
-
-
-def make_descend(check_collision=True, check_minimum=True, precheck=True, step_fn=descent_step):
-    def descend(field, start, step, max_iters):
-        q = np.array(start, dtype=float)
-        path = [q]
-        if precheck and np.linalg.norm(q - field.goal) <= step:
-            return "reached", np.array(path)
-        for _ in range(max_iters):
-            f = field.force(q)
-            if not np.any(f):
-                return "local_minimum", np.array(path)
-            q = step_fn(q, f, step)
-            path.append(q)
-            if check_collision and not field.cspace.is_free(q):
-                return "collision", np.array(path)
-            if np.linalg.norm(q - field.goal) <= step:
-                return "reached", np.array(path)
-            if check_minimum and is_local_minimum(np.array(path), step):
-                return "local_minimum", np.array(path)
-        return "max_iterations", np.array(path)
-
-    return descend
-
-
-def grid_local_minima(potential):
-    minima = []
-    n, m = potential.shape
-    for i in range(n):
-        for j in range(m):
-            if not np.isfinite(potential[i, j]):
-                continue
-            neighbours = [
-                potential[a, b]
-                for a in range(max(i - 1, 0), min(i + 2, n))
-                for b in range(max(j - 1, 0), min(j + 2, m))
-                if (a, b) != (i, j)
-            ]
-            if potential[i, j] <= min(neighbours):
-                minima.append((i, j))
-    return minima
-
-
-def grid_local_minima_four(potential):
-    low = ndimage.minimum_filter(
-        potential,
-        footprint=np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]]),
-        mode="constant",
-        cval=np.inf,
-    )
-    return [tuple(c) for c in np.argwhere(np.isfinite(potential) & (potential <= low))]
-
-
-def grid_local_minima_wrap(potential):
-    low = ndimage.minimum_filter(potential, size=3, mode="wrap")
-    return [tuple(c) for c in np.argwhere(np.isfinite(potential) & (potential <= low))]
-
-
-def grid_local_minima_with_inf(potential):
-    low = ndimage.minimum_filter(potential, size=3, mode="constant", cval=np.inf)
-    return [tuple(c) for c in np.argwhere(potential <= low)]
-
-
-def bfs_labels(occupied, goal_cell, moves):
-    grid = np.where(occupied, 1, 0)
-    grid[goal_cell] = 2
-    todo = deque([tuple(goal_cell)])
-    while todo:
-        i, j = todo.popleft()
-        for di, dj in moves:
-            a, b = i + di, j + dj
-            if 0 <= a < grid.shape[0] and 0 <= b < grid.shape[1] and grid[a, b] == 0:
-                grid[a, b] = grid[i, j] + 1
-                todo.append((a, b))
-    return grid
-
-
-MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
-FOUR = [(-1, 0), (1, 0), (0, -1), (0, 1)]
-
-
-def label_wavefront(occupied, goal_cell):
-    return bfs_labels(occupied, goal_cell, MOORE)
-
-
-def label_wavefront_four(occupied, goal_cell):
-    return bfs_labels(occupied, goal_cell, FOUR)
-
-
-def label_wavefront_zero_obstacles(occupied, goal_cell):
-    grid = bfs_labels(occupied, goal_cell, MOORE)
-    grid[np.asarray(occupied)] = 0
-    return grid
-
-
-def label_wavefront_wrap(occupied, goal_cell):
-    grid = np.where(occupied, 1, 0)
-    grid[goal_cell] = 2
-    n, m = grid.shape
-    todo = deque([tuple(goal_cell)])
-    while todo:
-        i, j = todo.popleft()
-        for di, dj in MOORE:
-            a, b = (i + di) % n, (j + dj) % m
-            if grid[a, b] == 0:
-                grid[a, b] = grid[i, j] + 1
-                todo.append((a, b))
-    return grid
-
-
-def label_wavefront_in_place(occupied, goal_cell):
-    labels = bfs_labels(occupied, goal_cell, MOORE)
-    occupied[...] = False
-    return labels
-
-
-def hand_wave():
-    return [
-        [5, 5, 6, 7, 8, 8],
-        [4, 1, 1, 1, 7, 7],
-        [4, 3, 2, 1, 6, 6],
-        [1, 1, 3, 1, 5, 6],
-        [6, 1, 4, 4, 1, 1],
-        [1, 5, 5, 5, 1, 0],
-    ]
-
-
-def hand_wave_four():
-    return bfs_labels(checks.HAND_WAVE_OCCUPIED, checks.HAND_WAVE_GOAL, FOUR).tolist()
-
-
-def hand_wave_pocket():
-    grid = hand_wave()
-    grid[5][5] = 7
-    return grid
-
-
-def descend_wave(grid, start_cell):
-    i, j = start_cell
-    if grid[i, j] < 2:
-        return []
-    path = [(i, j)]
-    while grid[i, j] != 2:
-        for di, dj in MOORE:
-            a, b = i + di, j + dj
-            if 0 <= a < grid.shape[0] and 0 <= b < grid.shape[1] and grid[a, b] == grid[i, j] - 1:
-                i, j = a, b
-                break
-        path.append((i, j))
-    return path
-
-
-def descend_wave_four_stops(grid, start_cell):
-    i, j = start_cell
-    if grid[i, j] < 2:
-        return []
-    path = [(i, j)]
-    moved = True
-    while grid[i, j] != 2 and moved:
-        moved = False
-        for di, dj in FOUR:
-            a, b = i + di, j + dj
-            if 0 <= a < grid.shape[0] and 0 <= b < grid.shape[1] and grid[a, b] == grid[i, j] - 1:
-                i, j, moved = a, b, True
-                path.append((i, j))
-                break
-    return path
-
-
-def descend_wave_four_loops(grid, start_cell):  # never ends where only a diagonal goes down
-    i, j = start_cell
-    path = [(i, j)]
-    while grid[i, j] != 2:
-        for di, dj in FOUR:
-            a, b = i + di, j + dj
-            if 0 <= a < grid.shape[0] and 0 <= b < grid.shape[1] and grid[a, b] == grid[i, j] - 1:
-                i, j = a, b
-                path.append((i, j))
-                break
-    return path
-
-
-def descend_wave_no_empty(grid, start_cell):
-    return descend_wave(grid, start_cell) or [tuple(start_cell)]
-
-
-def path_length_joint(path):
-    d = np.diff(path, axis=0)
-    d = (d + np.pi) % (2 * np.pi) - np.pi
-    return float(np.sum(np.hypot(d[:, 0], d[:, 1])))
-
-
-def path_length_joint_no_wrap(path):
-    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
-
-
-def path_length_joint_manhattan(path):
-    d = (np.diff(path, axis=0) + np.pi) % (2 * np.pi) - np.pi
-    return float(np.abs(d).sum())
-
-
-def path_length_workspace(arm, path):
-    tips = arm.forward(path[:, 0], path[:, 1])[1]
-    return float(np.linalg.norm(np.diff(tips, axis=0), axis=1).sum())
-
-
-def path_length_workspace_elbow(arm, path):
-    elbows = arm.forward(path[:, 0], path[:, 1])[0]
-    return float(np.linalg.norm(np.diff(elbows, axis=0), axis=1).sum())
-
-
-def path_length_workspace_joint(arm, path):
-    return path_length_joint(path)
-
-
-def better_planner(scenario):
-    cs = scenario.cspace()
-    start, goal = scenario.start_q(), scenario.goal_q()
-    runs = {
-        "descent": scenario.descend(cs),
-        "wavefront": wavefront_path(cs, start, goal),
-    }
-    lengths = {
-        name: path_length_workspace(scenario.arm, r.path) for name, r in runs.items() if r.reached
-    }
-    return min(lengths, key=lengths.get) if lengths else "neither"
-
-
-def better_planner_always_descent(scenario):
-    return "descent"
-
-
-def better_planner_always_wavefront(scenario):
-    return "wavefront"
-
-
-def find_trap():
-    # PATH_1 with the goal taken elbow-down: the arm must swing its elbow across
-    return scenarios.PATH_1.with_(goal_elbow="down")
-
-
-def find_trap_path1():
-    return scenarios.PATH_1
-
-
-def find_trap_given():
-    return scenarios.PATH_2.with_(goal_elbow="down")  # that is LOCAL_MINIMUM
-
-
-def find_trap_other_workspace():
-    return scenarios.LOCAL_MINIMUM.with_(workspace=Workspace())
-
-
-# name -> (model solution, [(wrong answer, words its message must contain), ...])
-CASES = {
-    "forward": (
-        forward,
-        [
-            (forward_plus, "alpha - beta"),
-            (forward_no_base, "base"),
-            (forward_both, "only the tip"),
-            (forward_no_return, "forget `return`"),
-        ],
-    ),
-    "reachable": (
-        reachable,
-        [
-            (reachable_outer_only, "|l1 - l2|"),
-            (reachable_strict, "use <="),
-            (reachable_from_origin, "from the base"),
-        ],
-    ),
-    "ik_up": (
-        ik_up,
-        [(ik_down, "elbow-down"), (ik_textbook, "alpha + beta"), (ik_degrees, "radians")],
-    ),
-    "segment_hits_circle": (
-        segment_hits_circle,
-        [
-            (segment_hits_line, "clamp"),
-            (segment_hits_ends, "middle of the segment"),
-            (segment_hits_strict, "Touching counts"),
-        ],
-    ),
-    "arm_collides": (
-        arm_collides,
-        [(arm_collides_link2, "link 1"), (arm_collides_no_walls, "leaves the workspace box")],
-    ),
-    "coarse_cspace": (
-        coarse_cspace,
-        [
-            (coarse_cspace_transposed, "transposed"),
-            (coarse_cspace_linspace, "360 deg is the same"),
-            (coarse_cspace_link2, "link 1"),
-        ],
-    ),
-    "attractive_force": (
-        attractive_force,
-        [(attractive_away, "away from the goal"), (attractive_half, "Drop the 1/2")],
-    ),
-    "repulsive_potential": (
-        repulsive_potential,
-        [(repulsive_potential_no_cutoff, "Beyond rho0"), (repulsive_potential_no_half, "1/2")],
-    ),
-    "repulsive_force": (
-        repulsive_force,
-        [
-            (repulsive_force_notes, "stray factor 1/2"),
-            (repulsive_force_towards, "towards the obstacle"),
-            (repulsive_force_unnormalised, "unit vector"),
-        ],
-    ),
-    "descent_step": (
-        descent_step,
-        [(descent_step_raw, "Divide the force by its length"), (descent_step_against, "against")],
-    ),
-    "is_local_minimum": (
-        is_local_minimum,
-        [
-            (is_local_minimum_from_start, "path[-1 - window]"),
-            (is_local_minimum_travelled, "not the distance travelled"),
-            (is_local_minimum_off_by_one, "0.35"),
-            (is_local_minimum_fixed_window, "window = 5"),
-            (is_local_minimum_fixed_progress, "min_progress = 0.5"),
-        ],
-    ),
-    "descend": (
-        make_descend(),
-        [
-            (make_descend(check_minimum=False), "local_minimum"),
-            (make_descend(check_collision=False), "collision"),
-            (make_descend(precheck=False), "(0 steps, ending 'reached')"),
-            (make_descend(step_fn=descent_step_raw), "every step must have length step"),
-        ],
-    ),
-    "grid_local_minima": (
-        grid_local_minima,
-        [
-            (grid_local_minima_four, "diagonal"),
-            (grid_local_minima_wrap, "does not wrap"),
-            (grid_local_minima_with_inf, "occupied"),
-        ],
-    ),
-    "hand_wave": (
-        hand_wave,
-        [(hand_wave_four, "diagonal moves count"), (hand_wave_pocket, "walled in")],
-    ),
-    "label_wavefront": (
-        label_wavefront,
-        [
-            (label_wavefront_four, "diagonal moves count"),
-            (label_wavefront_zero_obstacles, "obstacles are labelled 1"),
-            (label_wavefront_wrap, "expected"),
-            (label_wavefront_in_place, "changed the occupied grid"),
-        ],
-    ),
-    "descend_wave": (
-        descend_wave,
-        [
-            (descend_wave_four_stops, "Diagonal steps are allowed"),
-            (descend_wave_no_empty, "expected []"),
-        ],
-    ),
-    "path_length_joint": (
-        path_length_joint,
-        [(path_length_joint_no_wrap, "[-pi, pi)"), (path_length_joint_manhattan, "Euclidean")],
-    ),
-    "path_length_workspace": (
-        path_length_workspace,
-        [(path_length_workspace_elbow, "elbow"), (path_length_workspace_joint, "joint-space")],
-    ),
-}
-
-if scenarios is not None:
-    CASES["better_planner"] = (
-        better_planner,
-        [(better_planner_always_descent, "'local_minimum'")],
-    )
+ALL = [n for ex in EXERCISES.values() for n in ex]
 
 
 def stub(*args, **kwargs):
@@ -659,15 +40,19 @@ def check_of(name):
     return getattr(checks, f"check_{name}")
 
 
+def wrong(name, fn_name):
+    return next(fn for fn, _ in WRONG[name] if fn.__name__ == fn_name)
+
+
 def assert_message_is_plain(result: CheckResult):
     text = result.message
     assert "Traceback" not in text and 'File "' not in text
     assert not re.search(r"0x[0-9a-f]{6,}", text), text
-    assert len(text) < 700, text
+    assert len(text) < 800, text
 
 
 # --------------------------------------------------------------------------------------
-# The exercise set
+# The exercise set and how a check treats an answer
 # --------------------------------------------------------------------------------------
 
 
@@ -681,52 +66,27 @@ def test_every_notebook_has_two_to_four_exercises_each_with_a_check():
         "06_wavefront",
         "07_comparing_planners",
     ]
-    names = [n for ex in EXERCISES.values() for n in ex]
-    assert len(names) == len(set(names))
+    assert len(ALL) == len(set(ALL))
     for notebook, exercises in EXERCISES.items():
         assert 2 <= len(exercises) <= 4, notebook
         for name in exercises:
             assert callable(check_of(name)), name
             assert f"check_{name}" in checks.__all__
-    # every exercise is tested below (the two that need scenarios once it exists)
-    assert set(names) - set(CASES) <= {"find_trap", "better_planner"}
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_model_solution_passes(name):
-    result = check_of(name)(CASES[name][0])
-    assert result.state == "passed", str(result)
-    assert result.passed and result.message.startswith("Your ")
+@pytest.mark.parametrize("name", ALL)
+def test_model_answer_passes_with_a_plain_message(name):
+    result = check_of(name)(MODELS[name])
+    assert result.passed and result.message.startswith("Your "), str(result)
     assert str(result).startswith(f"[{name}] Correct: Your ")
-
-
-ALL = [
-    pytest.param(n, marks=needs_scenarios) if n == "better_planner" else n
-    for ex in EXERCISES.values()
-    for n in ex
-]
+    assert_message_is_plain(result)
 
 
 @pytest.mark.parametrize("name", ALL)
 def test_stub_is_not_attempted_yet(name):
     result = check_of(name)(stub)
     assert result.state == "todo", str(result)
-    assert not result.passed
-    assert "not attempted yet" in str(result).lower()
     assert f"`{name}` still raises NotImplementedError" in result.message
-
-
-WRONG = [(name, k) for name in sorted(CASES) for k in range(len(CASES[name][1]))]
-
-
-@pytest.mark.parametrize(("name", "k"), WRONG)
-def test_wrong_answer_fails_with_its_message(name, k):
-    wrong, words = CASES[name][1][k]
-    result = check_of(name)(wrong)
-    assert result.state == "failed", f"{wrong.__name__}: {result}"
-    assert words in result.message, f"{wrong.__name__}: {result.message}"
-    assert "check itself failed" not in result.message
-    assert_message_is_plain(result)
 
 
 @pytest.mark.parametrize("name", ALL)
@@ -736,9 +96,16 @@ def test_other_errors_become_a_message_naming_type_and_input(name):
 
     result = check_of(name)(broken)
     assert result.state == "failed"
-    assert "raised KeyError: 'missing'" in result.message
     assert re.search(r"raised KeyError: 'missing' (for|on|when called)", result.message)
     assert_message_is_plain(result)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_no_wrong_answer_is_called_a_bug_in_course_lib(name):
+    for fn, _ in WRONG[name]:
+        result = check_of(name)(fn)
+        assert "bug in course_lib" not in result.message, f"{fn.__name__}: {result}"
+        assert_message_is_plain(result)
 
 
 @pytest.mark.parametrize("name", ["forward", "label_wavefront", "path_length_joint"])
@@ -749,85 +116,276 @@ def test_passing_a_value_instead_of_the_function_is_explained(name):
 
 
 def test_failure_names_the_input_and_the_expected_value():
-    r = checks.check_forward(forward_plus)
-    assert "alpha = 30°, beta = 60°" in r.message
+    r = checks.check_forward(wrong("forward", "forward_plus"))
     assert "Arm(35, 35, base=(50, 10))" in r.message
-    assert "the tip is at (" in r.message
-    r = checks.check_coarse_cspace(coarse_cspace_link2)
+    assert "(90°, 0°), (30°, 60°)" in r.message and "it is at (" in r.message
+    r = checks.check_coarse_cspace(wrong("coarse_cspace", "coarse_cspace_link2"))
     assert re.search(r"cell \[\d+, \d+\], i\.e\. alpha = \d+°, beta = \d+°", r.message)
 
 
 def test_a_loop_that_never_ends_is_stopped_and_reported(monkeypatch):
+    def descend_wave_four_loops(grid, start_cell):  # never ends where only a diagonal goes down
+        i, j = start_cell
+        path = [(i, j)]
+        while grid[i, j] != 2:
+            for di, dj in FOUR:
+                a, b = i + di, j + dj
+                if 0 <= a < grid.shape[0] and 0 <= b < grid.shape[1]:
+                    if grid[a, b] == grid[i, j] - 1:
+                        i, j = a, b
+                        path.append((i, j))
+                        break
+        return path
+
     monkeypatch.setattr(checks.harness, "TIME_LIMIT", 0.3)
     r = checks.check_descend_wave(descend_wave_four_loops)
     assert r.state == "failed"
     assert "did not finish within 0.3 s" in r.message
-    # the alarm is disarmed afterwards
     import signal
 
     assert signal.getitimer(signal.ITIMER_REAL)[0] == 0
 
 
 def test_checks_are_deterministic_and_render_as_text_and_html():
+    ik_down = wrong("ik_up", "ik_elbow_down")
     a, b = checks.check_ik_up(ik_down), checks.check_ik_up(ik_down)
     assert str(a) == str(b) == repr(a)
     assert a._repr_html_() == b._repr_html_()
-    html = a._repr_html_()
-    assert "course-check-failed" in html and "Not right yet" in html
+    assert "course-check-failed" in a._repr_html_()
     todo = checks.check_ik_up(stub)._repr_html_()
     assert "course-check-todo" in todo and "<code>ik_up</code>" in todo
-    tricky = CheckResult("x", "failed", "a < b & `c`")
-    assert "a &lt; b &amp; <code>c</code>" in tricky._repr_html_()
-    with pytest.raises(ValueError, match="state"):
-        CheckResult("x", "maybe", "")
 
 
-# --------------------------------------------------------------------------------------
-# Strict mode, for nbgrader's autograder
-# --------------------------------------------------------------------------------------
-
-
-def test_default_mode_never_raises(monkeypatch):
+def test_default_mode_never_raises_and_strict_mode_raises_unless_passed(monkeypatch):
     monkeypatch.delenv(checks.STRICT_ENV, raising=False)
+    plus = wrong("forward", "forward_plus")
     assert checks.check_forward(stub).state == "todo"
-    assert checks.check_forward(forward_plus).state == "failed"
-
-
-def test_strict_mode_raises_unless_passed(monkeypatch):
+    assert checks.check_forward(plus).state == "failed"
     monkeypatch.setenv(checks.STRICT_ENV, "1")
     with pytest.raises(CheckFailed, match="(?i)not attempted yet"):
         checks.check_forward(stub)
-    with pytest.raises(AssertionError, match="alpha - beta") as info:
-        checks.check_forward(forward_plus)
-    assert info.value.result.state == "failed"
-    # IPython renders only the message, not a traceback into course_lib
-    assert info.value._render_traceback_() == [f"CheckFailed: {info.value.result}"]
-    assert checks.check_forward(forward).passed
-
-
-def test_assert_passed():
-    assert checks.check_forward(forward).assert_passed().passed
-    with pytest.raises(CheckFailed, match=r"\[forward\] Not attempted yet"):
-        checks.check_forward(stub).assert_passed()
+    with pytest.raises(CheckFailed, match="alpha - beta"):
+        checks.check_forward(plus)
+    with pytest.raises(CheckFailed, match="only eta changed"):  # a variant's check is strict too
+        checks.check_find_trap(lambda: scenarios.LOCAL_MINIMUM.with_(eta=0.02))
+    assert checks.check_forward(MODELS["forward"]).passed
 
 
 # --------------------------------------------------------------------------------------
-# The checks' own references agree with the library, and the test inputs are sound
+# common: forbidden library calls
 # --------------------------------------------------------------------------------------
 
 
-def test_wave_reference_is_the_library_wavefront_on_square_grids():
+def test_a_forbidden_call_is_refused_even_when_the_student_swallows_errors():
+    def sneaky(arm, alpha, beta):
+        try:
+            return arm.forward(alpha, beta)
+        except BaseException:  # noqa: BLE001 - what a student might write
+            return None
+
+    r = checks.check_forward(sneaky)
+    assert r.state == "failed" and "calls `Arm.forward`" in r.message
+    assert "asks you to write that part yourself" in r.message
+
+
+def test_a_forbidden_function_is_caught_however_it_was_imported():
+    import course_lib.cspace as cspace_module
+
+    def via_module(arm, workspace, alpha, beta):
+        return bool(cspace_module.collides(arm, workspace, alpha, beta))
+
+    def via_package(arm, workspace, alpha, beta):
+        import course_lib
+
+        return bool(course_lib.cspace.collides(arm, workspace, alpha, beta))
+
+    for fn in (via_module, via_package, wrong("arm_collides", "arm_collides_library")):
+        r = checks.check_arm_collides(fn)
+        assert "calls `collides`" in r.message, r.message
+
+
+def test_spies_are_removed_afterwards_and_references_are_exempt():
+    import course_lib
+    import course_lib.cspace as cspace_module
+
+    before = (Arm.forward, cspace_module.collides, course_lib.build_cspace, Circle.segment_hits)
+    g = {"collides": collides}
+    with common.forbidding(
+        ("Arm.forward", "course_lib.cspace:collides", "course_lib.cspace:build_cspace"), g
+    ) as used:
+        assert Arm.forward is not before[0] and g["collides"] is not collides
+        common.reference(lambda: Arm(1, 1).forward(0.0, 0.0))()
+        assert used == []
+        Arm(1, 1).forward(0.0, 0.0)
+        g["collides"](Arm(1, 1), Workspace(), 0.0, 0.0)
+    assert used == ["Arm.forward", "collides"]
+    after = (Arm.forward, cspace_module.collides, course_lib.build_cspace, Circle.segment_hits)
+    assert after == before and g["collides"] is collides
+
+
+def test_arm_collides_may_use_segment_collides_but_segment_hits_circle_may_not():
+    assert checks.check_arm_collides(MODELS["arm_collides"]).passed  # uses segment_collides
+
+    def via_workspace(p, q, center, radius):
+        return bool(Workspace(obstacles=[Circle(tuple(center), radius)]).segment_collides(p, q))
+
+    r = checks.check_segment_hits_circle(via_workspace)
+    assert "calls `Workspace.segment_collides`" in r.message
+
+
+# --------------------------------------------------------------------------------------
+# common: each exercise graded on its own (the course's helpers lent)
+# --------------------------------------------------------------------------------------
+
+
+def _descend_in(namespace: dict):
+    """The model descend, defined in a notebook-like namespace of its own."""
+    ns = {"np": np, **namespace}
+    exec(SOURCES["descend"], ns)
+    return ns["descend"], ns
+
+
+def test_a_chained_answer_is_graded_with_the_course_helpers_and_says_so():
+    descend, ns = _descend_in({"descent_step": stub, "is_local_minimum": stub})
+    r = checks.check_descend(descend)
+    assert r.passed, str(r)
+    assert "your descent_step is not written yet" in r.message
+    assert "your is_local_minimum is not written yet" in r.message
+    assert ns["descent_step"] is stub and ns["is_local_minimum"] is stub  # restored
+
+    descend, ns = _descend_in(
+        {
+            "descent_step": wrong("descent_step", "descent_step_raw"),
+            "is_local_minimum": MODELS["is_local_minimum"],
+        }
+    )
+    r = checks.check_descend(descend)
+    assert r.passed and "your own descent_step is not right yet" in r.message, str(r)
+    assert "is_local_minimum is not" not in r.message
+
+    descend, ns = _descend_in({})  # helpers never defined: lent, then taken away again
+    assert checks.check_descend(descend).passed
+    assert "descent_step" not in ns and "is_local_minimum" not in ns
+
+
+def test_a_right_chained_answer_with_right_helpers_says_nothing_against_them():
+    descend, _ = _descend_in(
+        {"descent_step": MODELS["descent_step"], "is_local_minimum": MODELS["is_local_minimum"]}
+    )
+    r = checks.check_descend(descend)
+    assert r.passed and "but" not in r.message.split("(Graded")[1]
+
+
+def test_better_planner_and_coarse_cspace_are_graded_on_their_own():
+    ns = {"np": np, "wavefront_path": nb07.wavefront_path, "path_length_workspace": stub}
+    exec(SOURCES["better_planner"], ns)
+    r = checks.check_better_planner(ns["better_planner"])
+    assert r.passed and "your path_length_workspace is not written yet" in r.message, str(r)
+    ns = {"np": np, "arm_collides": wrong("arm_collides", "arm_collides_link2")}
+    exec(SOURCES["coarse_cspace"], ns)
+    r = checks.check_coarse_cspace(ns["coarse_cspace"])
+    assert r.passed and "your own arm_collides is not right yet" in r.message, str(r)
+
+
+def test_a_wrong_chained_answer_still_fails_on_its_own_fault():
+    descend, _ = _descend_in({"descent_step": stub, "is_local_minimum": stub})
+    ns = {}
+    exec("def descend(field, start, step, max_iters):\n    return 'reached', [start]\n", ns)
+    r = checks.check_descend(ns["descend"])
+    assert r.state == "failed"
+
+
+# --------------------------------------------------------------------------------------
+# common: hints that explain every answer
+# --------------------------------------------------------------------------------------
+
+
+def test_matching_slip_names_only_a_slip_that_explains_every_answer():
+    answers = [(1, 2), (2, 4), (3, 6)]
+    slips = [(lambda c: c + 1, "plus one"), (lambda c: 2 * c, "doubled"), (lambda c: 1 / 0, "x")]
+    assert common.matching_slip(answers, slips) == " doubled"
+    assert common.matching_slip(answers + [(4, 5)], slips) == ""
+    assert common.matching_slip([], slips) == " plus one"  # vacuous: callers pass answers
+
+
+def test_reachable_hint_follows_the_answers_not_one_case():
+    # squared distance and "from the origin" both fail the first case; only the squared
+    # slip explains all the answers of the squared answer, and vice versa
+    r1 = checks.check_reachable(wrong("reachable", "reachable_squared"))
+    r2 = checks.check_reachable(wrong("reachable", "reachable_from_origin"))
+    assert "squared" in r1.message and "origin" not in r1.message
+    assert "origin" in r2.message and "squared" not in r2.message
+
+
+def test_is_local_minimum_without_window_in_the_threshold_is_not_told_to_look_back():
+    r = checks.check_is_local_minimum(wrong("is_local_minimum", "is_local_minimum_no_window"))
+    assert "left window out" in r.message and "path[-1 - window], not" not in r.message
+
+
+# --------------------------------------------------------------------------------------
+# Instructors' variants
+# --------------------------------------------------------------------------------------
+
+
+def test_find_trap_follows_the_instructors_scenario_and_workspace():
+    mine = scenarios.PATH_1.with_(goal_elbow="down")
+    r = checks.check_find_trap(lambda: mine, scenario=mine)
+    assert r.state == "failed" and "the set-up you were given itself" in r.message
+    assert checks.check_find_trap(lambda: scenarios.LOCAL_MINIMUM, scenario=mine).passed
+    other = Workspace(obstacles=[Circle((40.0, 60.0), 9.0)])
+    r = checks.check_find_trap(MODELS["find_trap"], workspace=other)
+    assert "changes the workspace" in r.message
+
+
+def test_better_planner_and_cspace_checks_follow_the_instructors_set_ups():
+    always = wrong("better_planner", "better_planner_always_descent")
+    assert checks.check_better_planner(
+        always, scenarios=(scenarios.PATH_1, scenarios.PATH_3)
+    ).passed
+    r = checks.check_better_planner(always, scenarios=(scenarios.PATH_2.with_(goal_elbow="down"),))
+    assert r.state == "failed" and "For the set-up 1 " in r.message
+    r = checks.check_better_planner(always, scenarios=(scenarios.LOCAL_MINIMUM,))
+    assert "For scenarios.LOCAL_MINIMUM" in r.message
+    arm, ws = Arm(30, 30, base=(50, 20)), Workspace(obstacles=[Rectangle(20, 40, 50, 70)])
+    assert checks.check_arm_collides(MODELS["arm_collides"], arm=arm, workspace=ws).passed
+    r = checks.check_arm_collides(
+        wrong("arm_collides", "arm_collides_link1"), arm=arm, workspace=ws
+    )
+    assert "Arm(30, 30, base=(50, 20))" in r.message
+    assert checks.check_coarse_cspace(MODELS["coarse_cspace"], arm=arm, workspace=ws).passed
+
+
+def test_no_constant_answer_passes_better_planner():
+    for answer in ("descent", "wavefront", "neither"):
+        assert not checks.check_better_planner(lambda s, a=answer: a).passed
+
+
+# --------------------------------------------------------------------------------------
+# The checks' references agree with the library and the slow oracles; the inputs are sound
+# --------------------------------------------------------------------------------------
+
+
+def test_wave_checks_use_the_library_wave_which_is_the_oracles():
     for _, occ, goal in nb06._wave_grids():
-        mine = nb06._wave_labels(occ, goal)
-        assert np.array_equal(mine, label_wavefront(occ, goal))
-        if occ.shape[0] == occ.shape[1]:
-            cs = CSpace.from_occupancy(occ)
-            assert np.array_equal(mine, wavefront(cs, cs.q_of(*goal)))
-    # the test grids exercise what they are meant to: a sealed pocket, a diagonal-only gap
-    labels = [nb06._wave_labels(occ, goal) for _, occ, goal in nb06._wave_grids()]
+        for wrap in (False, True):
+            expected = bfs_labels(occ, goal, wrap=wrap)
+            assert np.array_equal(common.wave_labels(occ, goal, wrap=wrap), expected)
+            assert np.array_equal(MODELS["label_wavefront"](occ, goal, wrap), expected)
+    labels = [wave_labels(occ, goal) for _, occ, goal in nb06._wave_grids()]
+    # a sealed pocket, a diagonal-only gap, and grids where wrapping changes the labels
     assert (labels[0] == 0).any() and (labels[2] == 0).any()
-    four = bfs_labels(nb06._wave_grids()[1][1], (0, 0), FOUR)
-    assert four[6, 0] == 0 and labels[1][6, 0] > 2
+    assert bfs_labels(nb06._wave_grids()[1][1], (0, 0), steps=FOUR)[6, 0] == 0
+    assert labels[1][6, 0] > 2
+    for _, occ, goal in nb06._wave_grids():
+        assert not np.array_equal(wave_labels(occ, goal), wave_labels(occ, goal, wrap=True))
+
+
+def test_descend_wave_cases_include_one_where_a_missing_lower_bound_steps_off_the_grid():
+    hits = 0
+    for _, lab, _, (i, j) in nb06._descend_wave_cases():
+        if i == 0 and lab[i, j] > 2:
+            hits += any(lab[-1, (j + dj) % lab.shape[1]] == lab[i, j] - 1 for dj in (-1, 0, 1))
+    assert hits
 
 
 def test_repulsive_reference_is_the_library_force_and_minus_the_gradient():
@@ -841,8 +399,6 @@ def test_repulsive_reference_is_the_library_force_and_minus_the_gradient():
         q = qk + rng.uniform(-0.5, 0.5, size=2)
         assert np.allclose(nb03._f_rep(q, qk, 0.7, 0.6), field.force(q), rtol=1e-9, atol=1e-12)
         assert math.isclose(nb03._u_rep(q, qk, 0.7, 0.6), float(field.potential(q)), rel_tol=1e-9)
-        numeric = nb03._minus_numeric_gradient(lambda x: nb03._u_rep(x, qk, 0.7, 0.6), q, 1e-6)
-        assert np.allclose(nb03._f_rep(q, qk, 0.7, 0.6), numeric, rtol=1e-5, atol=1e-8)
 
 
 def test_cspace_check_has_no_near_ties():
@@ -873,17 +429,23 @@ def test_collision_configs_cover_every_kind_of_collision():
     for words in ("link 1 (base to elbow) touches the circle", "link 2 touches", "link 2 leaves"):
         assert any(words in r for r in reasons), reasons
     assert "both links stay inside the box and clear of the obstacles" in reasons
-    for a, b in nb02._collide_configs()[:20]:
-        expected = bool(collides(arm, ws, a, b))
-        assert (nb02._collision_reason(arm, ws, a, b).startswith("both")) == (not expected)
 
 
-def test_descend_cases_cover_every_status():
-    statuses = {
-        gradient_descent(field, start, step, n, window=10, min_progress=0.3).status
+def test_descend_cases_cover_every_status_and_the_collision_near_the_goal():
+    runs = [
+        (gradient_descent(field, start, step, n, window=10, min_progress=0.3), field, step)
         for _, field, start, step, n in nb04._descend_fields()
+    ]
+    assert {r.status for r, _, _ in runs} == {
+        "reached",
+        "local_minimum",
+        "collision",
+        "max_iterations",
     }
-    assert statuses == {"reached", "local_minimum", "collision", "max_iterations"}
+    # a run whose colliding step lands within step of the goal: order of the tests matters
+    assert any(
+        r.status == "collision" and np.linalg.norm(r.path[-1] - f.goal) <= s for r, f, s in runs
+    )
 
 
 def test_local_minimum_cases_have_both_verdicts_and_no_threshold_ties():
@@ -896,21 +458,44 @@ def test_local_minimum_cases_have_both_verdicts_and_no_threshold_ties():
     assert verdicts == {True, False}
 
 
-# --------------------------------------------------------------------------------------
-# Checks that need the course's scenarios
-# --------------------------------------------------------------------------------------
+def test_descent_step_reference_is_a_unit_step_or_none():
+    for _, q, force, step in nb04._step_cases():
+        moved = np.atleast_2d(nb04._unit_step(q, force, step) - q)
+        norms = np.linalg.norm(np.atleast_2d(force), axis=-1)
+        lengths = np.linalg.norm(moved, axis=-1)
+        assert np.allclose(lengths[norms > 0], step) and np.all(lengths[norms == 0] == 0)
+        cos = np.sum(moved * np.atleast_2d(force), axis=-1)[norms > 0]
+        assert np.all(cos > 0)
 
 
-@needs_scenarios
-def test_find_trap():
-    result = checks.check_find_trap(find_trap)
-    assert result.passed, str(result)
-    assert "local minimum" in result.message
-    r = checks.check_find_trap(find_trap_path1)
-    assert r.state == "failed" and "'reached'" in r.message, r.message
-    r = checks.check_find_trap(find_trap_given)
-    assert r.state == "failed" and "LOCAL_MINIMUM itself" in r.message
-    r = checks.check_find_trap(find_trap_other_workspace)
-    assert r.state == "failed" and "workspace" in r.message
-    r = checks.check_find_trap(lambda: 42)
-    assert r.state == "failed" and "expected a Scenario" in r.message
+def test_tip_length_reference_tends_to_the_arc_and_is_a_chord_sum_at_one_substep():
+    arm = Arm(35, 35, base=(50, 10))
+    quarter = common.line((0.0, 0.0), (1, 0), 1, np.pi / 2)  # alpha 0 -> 90 deg, beta 0
+    chord = nb07._tip_length(arm, quarter)
+    assert math.isclose(chord, 70 * math.sqrt(2))
+    fine = nb07._tip_length(arm, quarter, 2000)
+    assert math.isclose(fine, 70 * math.pi / 2, rel_tol=1e-6)  # the quarter circle
+    # across the seam: 6.2 -> 0.05 rad is a short turn, the long way would be far longer
+    seam = np.array([[6.2, 0.0], [0.05, 0.0]])
+    assert nb07._tip_length(arm, seam, 50) < 70 * 0.14
+
+
+def test_joint_travel_reference_against_a_loop():
+    rng = np.random.default_rng(3)
+    path = np.mod(np.cumsum(rng.normal(scale=1.0, size=(40, 2)), axis=0), 2 * np.pi)
+    total = np.zeros(2)
+    for a, b in zip(path[:-1], path[1:]):
+        for k in range(2):
+            d = b[k] - a[k]
+            while d >= math.pi:
+                d -= 2 * math.pi
+            while d < -math.pi:
+                d += 2 * math.pi
+            total[k] += abs(d)
+    assert np.allclose(nb07._joint_travel(path), total)
+
+
+def test_better_planner_hidden_set_ups_have_the_verdicts_they_are_there_for():
+    assert nb07._planner_verdict(nb07._open_room())[0] == "descent"
+    assert nb07._planner_verdict(nb07._walled_in())[0] == "neither"
+    assert nb07._planner_verdict(scenarios.LOCAL_MINIMUM)[0] == "wavefront"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -10,84 +11,163 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kinematics import Arm
+from .common import FORWARD_INVERSE, check, collect, matching_slip, run
 from .harness import (
     TWO_PI,
     Fail,
     arm_text,
     as_bool,
     as_point,
-    call,
-    check,
     close,
     config,
     deg,
     need_function,
     num,
+    returned_none,
+    show,
     vec,
 )
 
 
-def _tip(arm: Arm, alpha: float, beta: float) -> NDArray:
+def _tip(arm: Arm, alpha: Any, beta: Any) -> NDArray:
     return arm.forward(alpha, beta)[1]
 
 
-def _forward_cases() -> list[tuple[Arm, float, float]]:
+def _pose(arm: Arm, a: NDArray, b: NDArray, l2_y: float | None = None) -> tuple[NDArray, NDArray]:
+    """Elbow and tip rows, written out (``l2_y`` replaces l2 in the y row: the notes' typo)."""
+    base = np.asarray(arm.base, dtype=float)
+    elbow = base + arm.l1 * np.stack([np.cos(a), np.sin(a)], axis=-1)
+    l2y = arm.l2 if l2_y is None else l2_y
+    tip = elbow + np.stack([arm.l2 * np.cos(a - b), l2y * np.sin(a - b)], axis=-1)
+    return elbow, tip
+
+
+def _forward_cases() -> list[tuple[Arm, NDArray, NDArray]]:
     cases = [
-        (Arm(1, 1), 0.0, 0.0),
-        (Arm(35, 35, base=(50, 10)), 90.0, 0.0),
-        (Arm(35, 35, base=(50, 10)), 30.0, 60.0),
-        (Arm(40, 25, base=(50, 10)), 120.0, 45.0),
+        (Arm(1, 1), np.array([0.0]), np.array([0.0])),
+        (Arm(35, 35, base=(50, 10)), np.radians([90.0, 30.0]), np.radians([0.0, 60.0])),
+        (Arm(40, 25, base=(50, 10)), np.radians([120.0, 0.0, 300.0]), np.radians([45.0, 90, 200])),
     ]
     rng = np.random.default_rng(101)
-    for _ in range(5):
+    for m in (1, 4, 7, 8, 5):
         l1, l2 = (float(v) for v in rng.integers(10, 51, size=2))
-        base = tuple(float(v) for v in rng.integers(0, 101, size=2))
-        arm = Arm(l1, l2, base=base)
-        for a, b in rng.integers(0, 360, size=(8, 2)):
-            cases.append((arm, float(a), float(b)))
+        if l1 == l2:
+            l2 += 3.0
+        base = tuple(float(v) for v in rng.integers(5, 101, size=2))
+        a, b = rng.uniform(0, TWO_PI, size=(2, m)).round(4)
+        cases.append((Arm(l1, l2, base=base), a, b))
     return cases
 
 
-def _forward_hint(arm: Arm, a: float, b: float, got: NDArray) -> str:
-    base = np.asarray(arm.base)
-    elbow, tip = arm.forward(a, b)
-    sc = arm.l1 + arm.l2 + float(np.abs(base).max())
+def _forward_slips(arm: Arm) -> list[tuple[Callable[[Any], Any], str]]:
     swapped = Arm(arm.l2, arm.l1, base=arm.base)
-    candidates = [
+    same = Arm(arm.l1, arm.l1, base=arm.base)
+    return [
         (
-            _tip(arm, a, -b),
+            lambda ab: _pose(arm, ab[0], -ab[1]),
             "Link 2 points along alpha - beta in this course (beta turns it clockwise from "
             "link 1), not alpha + beta.",
         ),
         (
-            elbow + arm.l2 * np.array([math.cos(b), math.sin(b)]),
-            "beta is measured from link 1, so link 2 points along alpha - beta, not beta.",
+            lambda ab: _pose(arm, ab[0], ab[1], l2_y=arm.l1),
+            "The y row has l1 where link 2's length l2 belongs (the course notes' `L1` in "
+            "the y row is a typo): link 2 contributes l2 * sin(alpha - beta).",
         ),
-        (elbow, "That is the elbow; add link 2, l2 * (cos(alpha - beta), sin(alpha - beta))."),
-        (tip - base, "You left out the base position: add (xb, yb)."),
         (
-            _tip(arm, math.radians(a), math.radians(b)),
+            lambda ab: _pose(same, ab[0], ab[1]),
+            "Link 2's terms use l1; link 2 has length l2.",
+        ),
+        (
+            lambda ab: _pose(swapped, ab[0], ab[1]),
+            "l1 is the link at the base (turned by alpha), l2 the outer one.",
+        ),
+        (
+            lambda ab: tuple(p - np.asarray(arm.base) for p in _pose(arm, ab[0], ab[1])),
+            "You left out the base position: add (xb, yb) to both points.",
+        ),
+        (
+            lambda ab: _pose(arm, np.radians(ab[0]), np.radians(ab[1])),
             "The angles are already radians: do not convert them.",
         ),
-        (_tip(swapped, a, b), "l1 is the link at the base (turned by alpha), l2 the outer one."),
-        (tip[::-1], "You returned (y, x); return (x, y)."),
+        (
+            lambda ab: _pose(arm, ab[0], ab[1])[::-1],
+            "You returned (tip, elbow); return (elbow, tip).",
+        ),
+        (
+            lambda ab: tuple(p[:, ::-1] for p in _pose(arm, ab[0], ab[1])),
+            "Each row must be (x, y); yours are (y, x).",
+        ),
+        (
+            lambda ab: (
+                _pose(arm, ab[0], ab[1])[0],
+                np.asarray(arm.base)
+                + arm.l2 * np.stack([np.cos(ab[0] - ab[1]), np.sin(ab[0] - ab[1])], axis=-1),
+            ),
+            "The tip is the elbow plus link 2, not the base plus link 2.",
+        ),
     ]
-    for point, hint in candidates:
-        if close(got, point, sc):
-            return " " + hint
-    return ""
+
+
+def _close_pair(got: Any, expected: Any, scale: float) -> bool:
+    try:
+        return (
+            all(
+                close(np.asarray(g, float), np.asarray(e, float), scale)
+                for g, e in zip(got, expected)
+            )
+            and len(got) == 2
+        )
+    except (TypeError, ValueError):
+        return False
+
+
+def _as_pose_rows(value: Any, m: int, where: str) -> tuple[NDArray, NDArray]:
+    if not (isinstance(value, (tuple, list)) and len(value) == 2):
+        hint = ""
+        arr = np.asarray(value, dtype=object) if value is not None else None
+        if arr is not None and arr.shape[:1] in ((m,), (2,)):
+            hint = " Return both points, the elbow first: (elbow, tip)."
+        raise Fail(
+            f"your forward returned {show(value)} {where}; expected a pair (elbow, tip) of "
+            f"arrays of shape ({m}, 2)." + (hint or returned_none(value))
+        )
+    out = []
+    for part, what in zip(value, ("elbow", "tip")):
+        try:
+            arr = np.asarray(part, dtype=float)
+        except (TypeError, ValueError):
+            arr = np.asarray(None)
+        if arr.shape != (m, 2):
+            hint = ""
+            if arr.shape == (2, m):
+                hint = (
+                    " Yours is (2, M), one row for x and one for y; stack the coordinates "
+                    "along the last axis (np.stack([x, y], axis=-1)) so row k is pose k."
+                )
+            raise Fail(
+                f"the {what} your forward returned {where} has shape {arr.shape}; expected "
+                f"({m}, 2), one row (x, y) per pose." + hint
+            )
+        if not np.all(np.isfinite(arr)):
+            raise Fail(f"the {what} your forward returned {where} holds non-finite numbers.")
+        out.append(arr)
+    return out[0], out[1]
 
 
 @check("forward")
-def check_forward(forward: Callable[[Arm, float, float], Any]) -> str:
-    """Check ``forward(arm, alpha, beta) -> (x, y)``, the tip position.
+def check_forward(forward: Callable[[Arm, Any, Any], Any]) -> str:
+    """Check ``forward(arm, alpha, beta) -> (elbow, tip)`` for many poses at once.
 
-    Compares with :meth:`Arm.forward` on chosen and random arms and angles (radians).
+    ``alpha`` and ``beta`` are arrays of shape ``(M,)``, radians; ``elbow`` and ``tip`` must
+    be arrays of shape ``(M, 2)``, row ``k`` the point of pose ``k``, equal to
+    :meth:`Arm.forward`'s, which the answer may not call (nor :meth:`Arm.inverse`). Arms of
+    unequal links with base offsets are drawn at random (seeded), so the visible cases
+    cannot be tuned to.
 
     Parameters
     ----------
     forward : callable
-        The student's function; ``alpha``, ``beta`` are floats in radians.
+        The student's function.
 
     Returns
     -------
@@ -95,44 +175,48 @@ def check_forward(forward: Callable[[Arm, float, float], Any]) -> str:
 
     Examples
     --------
-    >>> import math
+    >>> import numpy as np
     >>> def forward(arm, alpha, beta):
-    ...     x = arm.base[0] + arm.l1 * math.cos(alpha) + arm.l2 * math.cos(alpha + beta)
-    ...     y = arm.base[1] + arm.l1 * math.sin(alpha) + arm.l2 * math.sin(alpha + beta)
-    ...     return x, y
+    ...     elbow = np.asarray(arm.base) + arm.l1 * np.stack([np.cos(alpha), np.sin(alpha)], -1)
+    ...     ab = alpha + beta
+    ...     return elbow, elbow + arm.l2 * np.stack([np.cos(ab), np.sin(ab)], -1)
     >>> r = check_forward(forward)
     >>> r.state, "alpha - beta" in r.message
     ('failed', True)
     """
     need_function(forward, "forward")
     cases = _forward_cases()
-    for arm, a_deg, b_deg in cases:
-        a, b = math.radians(a_deg), math.radians(b_deg)
-        where = f"for {arm_text(arm)} at alpha = {deg(a)}, beta = {deg(b)} ({num(a)}, {num(b)} rad)"
-        value = call(forward, "forward", where, arm, a, b)
-        arr = np.asarray(value, dtype=object)
-        if (
-            arr.shape[:1] == (2,)
-            and arr.ndim == 2
-            or (isinstance(value, tuple) and len(value) == 2 and np.ndim(value[0]) == 1)
-        ):
-            raise Fail(
-                f"your forward returned two points {where}; return only the tip (x, y), "
-                "not (elbow, tip)."
-            )
-        got = as_point(value, "forward", where, "the tip as a pair (x, y)")
-        expected = _tip(arm, a, b)
+    for arm, a, b in cases:
+        where = (
+            f"for {arm_text(arm)} at alpha = {vec(a)}, beta = {vec(b)} rad"
+            f" ({', '.join(f'({deg(x)}, {deg(y)})' for x, y in zip(a, b))})"
+        )
+        value = run(forward, "forward", where, arm, a.copy(), b.copy(), forbidden=FORWARD_INVERSE)
+        got = _as_pose_rows(value, len(a), where)
+        expected = _pose(arm, a, b)
         scale = arm.l1 + arm.l2 + max(abs(arm.base[0]), abs(arm.base[1]))
-        if not close(got, expected, scale):
-            raise Fail(
-                f"{where} your forward returned {vec(got)}; the tip is at {vec(expected)}."
-                + _forward_hint(arm, a, b, got)
+        if _close_pair(got, expected, scale):
+            continue
+        hint = matching_slip(
+            [((a, b), got)], _forward_slips(arm), functools.partial(_close_pair, scale=scale)
+        )
+        bad = "elbow" if not close(got[0], expected[0], scale) else "tip"
+        k = int(
+            np.argmax(
+                np.any(
+                    ~np.isclose(
+                        got[bad == "tip"], expected[bad == "tip"], rtol=1e-7, atol=1e-9 * scale
+                    ),
+                    axis=1,
+                )
             )
-    arms = len({arm for arm, _, _ in cases})
-    return (
-        f"your forward agrees with Arm.forward at all {len(cases)} test configurations "
-        f"of {arms} arms."
-    )
+        )
+        raise Fail(
+            f"{where} your forward puts the {bad} of pose {k} at "
+            f"{vec(got[bad == 'tip'][k])}; it is at {vec(expected[bad == 'tip'][k])}." + hint
+        )
+    poses = sum(len(a) for _, a, _ in cases)
+    return f"your forward agrees with Arm.forward for all {poses} poses of {len(cases)} arms."
 
 
 def _reachable_cases() -> list[tuple[Arm, float, float]]:
@@ -186,32 +270,76 @@ def check_reachable(reachable: Callable[[Arm, float, float], Any]) -> str:
     """
     need_function(reachable, "reachable")
     cases = _reachable_cases()
-    for arm, x, y in cases:
+
+    def where(case: tuple[Arm, float, float]) -> str:
+        arm, x, y = case
+        d = _reach(arm, x, y)[0]
+        return f"for {arm_text(arm)} and the point ({x:g}, {y:g}), {num(d)} from the base"
+
+    answers = collect(
+        reachable,
+        "reachable",
+        cases,
+        where,
+        lambda case: case,
+        lambda value, w: as_bool(value, "reachable", w),
+        forbidden=FORWARD_INVERSE,
+    )
+    for case, got in answers:
+        arm, x, y = case
         d, expected = _reach(arm, x, y)
-        where = f"for {arm_text(arm)} and the point ({x:g}, {y:g}), {num(d)} from the base"
-        got = as_bool(call(reachable, "reachable", where, arm, x, y), "reachable", where)
-        if got != expected:
-            inner, outer = arm.reach
-            hint = ""
-            if math.isclose(d, inner) or math.isclose(d, outer):
-                hint = (
-                    " Points on the two circles are reachable (arm stretched out or folded "
-                    "back): use <=, not <."
-                )
-            elif expected is False and d < inner:
-                hint = (
-                    f" Points closer to the base than |l1 - l2| = {inner:g} are out of reach "
-                    "too: the arm cannot fold tighter than that."
-                )
-            elif (abs(arm.l1 - arm.l2) <= math.hypot(x, y) <= arm.l1 + arm.l2) == got:
-                hint = " Measure the distance from the base (xb, yb), not from the origin."
-            raise Fail(
-                f"{where}, your reachable returned {got}; expected {expected} (this arm reaches "
-                f"distances from {inner:g} to {outer:g})." + hint
-            )
+        if got == expected:
+            continue
+        inner, outer = arm.reach
+        raise Fail(
+            f"{where(case)}, your reachable returned {got}; expected {expected} (this arm "
+            f"reaches distances from {inner:g} to {outer:g})."
+            + matching_slip(answers, _REACH_SLIPS)
+        )
     return (
         f"your reachable gives the right answer for all {len(cases)} points, boundaries included."
     )
+
+
+def _dist(c: tuple[Arm, float, float]) -> float:
+    arm, x, y = c
+    return math.hypot(x - arm.base[0], y - arm.base[1])
+
+
+_REACH_SLIPS: list[tuple[Callable[[Any], Any], str]] = [
+    (
+        lambda c: abs(c[0].l1 - c[0].l2) < _dist(c) < c[0].l1 + c[0].l2,
+        "Points on the two circles are reachable (arm stretched out or folded back): use "
+        "<=, not <.",
+    ),
+    (
+        lambda c: abs(c[0].l1 - c[0].l2) <= _dist(c) < c[0].l1 + c[0].l2,
+        "Points on the outer circle are reachable (the arm stretched out): use <= there too.",
+    ),
+    (
+        lambda c: abs(c[0].l1 - c[0].l2) < _dist(c) <= c[0].l1 + c[0].l2,
+        "Points on the inner circle are reachable (the arm folded back): use <= there too.",
+    ),
+    (
+        lambda c: _dist(c) <= c[0].l1 + c[0].l2,
+        "Points closer to the base than |l1 - l2| are out of reach too: the arm cannot fold "
+        "tighter than that.",
+    ),
+    (
+        lambda c: c[0].l1 - c[0].l2 <= _dist(c) <= c[0].l1 + c[0].l2,
+        "The inner radius is |l1 - l2|, the absolute value: with l2 > l1, l1 - l2 is "
+        "negative and rules nothing out.",
+    ),
+    (
+        lambda c: abs(c[0].l1 - c[0].l2) <= _dist(c) ** 2 <= c[0].l1 + c[0].l2,
+        "You compared the squared distance dx^2 + dy^2 with the radii themselves: take its "
+        "square root (math.hypot), or compare with the squared radii.",
+    ),
+    (
+        lambda c: abs(c[0].l1 - c[0].l2) <= math.hypot(c[1], c[2]) <= c[0].l1 + c[0].l2,
+        "Measure the distance from the base (xb, yb), not from the origin.",
+    ),
+]
 
 
 def _ik_cases() -> list[tuple[Arm, float, float]]:
@@ -220,6 +348,8 @@ def _ik_cases() -> list[tuple[Arm, float, float]]:
         (Arm(35, 35, base=(50, 10)), 20.0, 70.0),
         (Arm(40, 40, base=(50, 10)), 30.0, 80.0),
         (Arm(40, 25, base=(50, 50)), 20.0, 30.0),
+        (Arm(30, 25, base=(8, 6)), 20.0, 40.0),  # in reach from the origin too
+        (Arm(20, 35, base=(5, 9)), -10.0, 35.0),
     ]
     rng = np.random.default_rng(103)
     for _ in range(4):
@@ -234,6 +364,36 @@ def _ik_cases() -> list[tuple[Arm, float, float]]:
             y = round(arm.base[1] + d * math.sin(t), 3)
             cases.append((arm, x, y))
     return cases
+
+
+def _ik_hits(arm: Arm, alpha: float, beta: float, target: NDArray, tol: float) -> bool:
+    return float(np.hypot(*(_tip(arm, alpha, beta) - target))) <= tol
+
+
+def _ik_variant(arm: Arm, x: float, y: float, slip: str) -> tuple[float, float]:
+    """The model answer with l1 written for l2 in the formula for ``c`` or for alpha."""
+    dx, dy = x - arm.base[0], y - arm.base[1]
+    l2c = arm.l1 if slip == "c" else arm.l2
+    l2a = arm.l1 if slip == "alpha" else arm.l2
+    c = (dx * dx + dy * dy - arm.l1**2 - l2c**2) / (2 * arm.l1 * l2c)
+    c = min(1.0, max(-1.0, c))
+    beta = math.atan2(math.sqrt(1 - c * c), c)
+    return math.atan2(dy, dx) + math.atan2(l2a * math.sin(beta), arm.l1 + l2a * c), beta
+
+
+def _same_angles(got: tuple[float, float], other: tuple[float, float]) -> bool:
+    d = (np.subtract(got, other) + np.pi) % TWO_PI - np.pi
+    return bool(np.all(np.abs(d) < 1e-7))
+
+
+def _ik_raised_hint(arm: Arm, x: float, y: float, text: str) -> str:
+    inner, outer = arm.reach
+    if "raised" in text and not inner <= math.hypot(x, y) <= outer:
+        return (
+            " The target is in reach of the base but not of the origin: subtract the base "
+            "position (xb, yb) from the target first."
+        )
+    return ""
 
 
 @check("ik_up")
@@ -256,16 +416,19 @@ def check_ik_up(ik_up: Callable[[Arm, float, float], Any]) -> str:
     Examples
     --------
     >>> def ik_up(arm, x, y):
-    ...     return arm.inverse(x, y, elbow="down")
+    ...     return arm.inverse(x, y, elbow="up")
     >>> r = check_ik_up(ik_up)
-    >>> r.state, "elbow-down" in r.message
+    >>> r.state, "calls `Arm.inverse`" in r.message
     ('failed', True)
     """
     need_function(ik_up, "ik_up")
     cases = _ik_cases()
     for arm, x, y in cases:
         where = f"for {arm_text(arm)} and the target ({x:g}, {y:g})"
-        value = call(ik_up, "ik_up", where, arm, x, y)
+        try:
+            value = run(ik_up, "ik_up", where, arm, x, y, forbidden=FORWARD_INVERSE)
+        except Fail as exc:
+            raise Fail(str(exc) + _ik_raised_hint(arm, x, y, str(exc))) from None
         alpha, beta = as_point(value, "ik_up", where, "a pair (alpha, beta) in radians")
         tip = _tip(arm, alpha, beta)
         target = np.array([x, y])
@@ -289,6 +452,14 @@ def check_ik_up(ik_up: Callable[[Arm, float, float], Any]) -> str:
         elif float(np.hypot(*(_tip(arm, math.radians(alpha), math.radians(beta)) - target))) <= tol:
             hint = " Return radians, not degrees."
         elif float(np.hypot(*(Arm(arm.l1, arm.l2).forward(alpha, beta)[1] - target))) <= tol:
-            hint = " Subtract the base position from the target first."
+            hint = " Subtract the base position (xb, yb) from the target first."
+        elif any(
+            _same_angles((alpha, beta), _ik_variant(arm, x, y, k)) for k in ("c", "alpha")
+        ) or _ik_hits(Arm(arm.l1, arm.l1, base=arm.base), alpha, beta, target, tol):
+            hint = (
+                " The formulas use both lengths: l1 for link 1 and l2 for link 2, not one for both."
+            )
+        elif _ik_hits(Arm(arm.l2, arm.l1, base=arm.base), alpha, beta, target, tol):
+            hint = " You swapped l1 and l2: l1 is the link at the base."
         raise Fail(f"{said}, which puts the tip at {vec(tip)}, not on the target." + hint)
     return f"your ik_up reaches all {len(cases)} targets with the elbow up (sin(beta) >= 0)."

@@ -12,13 +12,12 @@ from numpy.typing import NDArray
 from ..cspace import build_cspace, collides
 from ..geometry import Circle, Rectangle, Workspace, segment_in_box, segment_point_distance
 from ..kinematics import Arm
+from .common import COLLISION_TESTS, check, helper_note, run, with_note
 from .harness import (
     TWO_PI,
     Fail,
     arm_text,
     as_bool,
-    call,
-    check,
     config,
     need_function,
     num,
@@ -88,8 +87,15 @@ def check_segment_hits_circle(segment_hits_circle: Callable[..., Any]) -> str:
         dist = float(segment_point_distance(pa, qa, ca))
         expected = dist <= r
         where = f"for p = {vec(pa)}, q = {vec(qa)}, center = {vec(ca)}, radius = {r:g}"
-        value = call(
-            segment_hits_circle, "segment_hits_circle", where, pa.copy(), qa.copy(), ca.copy(), r
+        value = run(
+            segment_hits_circle,
+            "segment_hits_circle",
+            where,
+            pa.copy(),
+            qa.copy(),
+            ca.copy(),
+            r,
+            forbidden=_SEGMENT_FORBIDDEN,
         )
         got = as_bool(value, "segment_hits_circle", where)
         if got == expected:
@@ -149,8 +155,20 @@ def _collide_configs() -> NDArray:
     return np.random.default_rng(202).uniform(0, TWO_PI, size=(150, 2))
 
 
+#: What the collision exercises may not call (``arm_collides`` may use
+#: ``Workspace.segment_collides``, which the text allows, so only the C-space-level tests).
+_SEGMENT_FORBIDDEN = (*COLLISION_TESTS, "Workspace.segment_collides", "Rectangle.segment_hits")
+_ARM_FORBIDDEN = ("course_lib.cspace:collides", "course_lib.cspace:build_cspace")
+
+
+def _arm_collides_reference(arm: Arm, workspace: Workspace, alpha: float, beta: float) -> bool:
+    return bool(collides(arm, workspace, alpha, beta))
+
+
 @check("arm_collides")
-def check_arm_collides(arm_collides: Callable[..., Any]) -> str:
+def check_arm_collides(
+    arm_collides: Callable[..., Any], arm: Arm | None = None, workspace: Workspace | None = None
+) -> str:
     """Check ``arm_collides(arm, workspace, alpha, beta) -> bool`` for one configuration.
 
     True when either link (base to elbow, elbow to tip) leaves the workspace box or touches
@@ -160,6 +178,9 @@ def check_arm_collides(arm_collides: Callable[..., Any]) -> str:
     ----------
     arm_collides : callable
         The student's function.
+    arm, workspace : Arm, Workspace, optional
+        An instructor's set-up; default a check-only arm and a workspace with a circle and a
+        rectangle.
 
     Returns
     -------
@@ -175,15 +196,15 @@ def check_arm_collides(arm_collides: Callable[..., Any]) -> str:
     ('failed', True)
     """
     need_function(arm_collides, "arm_collides")
-    arm, ws = _CS_ARM, _CS_WORKSPACE
+    arm = _CS_ARM if arm is None else arm
+    ws = _CS_WORKSPACE if workspace is None else workspace
     configs = _collide_configs()
     for alpha, beta in configs:
         a, b = float(alpha), float(beta)
         expected = bool(collides(arm, ws, a, b))
         where = f"for {arm_text(arm)} at {config((a, b))} in {_describe_workspace(ws)}"
-        got = as_bool(
-            call(arm_collides, "arm_collides", where, arm, ws, a, b), "arm_collides", where
-        )
+        value = run(arm_collides, "arm_collides", where, arm, ws, a, b, forbidden=_ARM_FORBIDDEN)
+        got = as_bool(value, "arm_collides", where)
         if got != expected:
             raise Fail(
                 f"{where}, your arm_collides returned {got}; expected {expected}: "
@@ -193,7 +214,9 @@ def check_arm_collides(arm_collides: Callable[..., Any]) -> str:
 
 
 @check("coarse_cspace")
-def check_coarse_cspace(coarse_cspace: Callable[..., Any]) -> str:
+def check_coarse_cspace(
+    coarse_cspace: Callable[..., Any], arm: Arm | None = None, workspace: Workspace | None = None
+) -> str:
     """Check ``coarse_cspace(arm, workspace, resolution_deg) -> bool array (N, N)``.
 
     Compared cell for cell with :func:`build_cspace` at 30 and 15 degrees: ``occupied[i, j]``
@@ -202,7 +225,10 @@ def check_coarse_cspace(coarse_cspace: Callable[..., Any]) -> str:
     Parameters
     ----------
     coarse_cspace : callable
-        The student's function.
+        The student's function. Where it calls ``arm_collides``, the course's is lent in place
+        of the student's own, so this exercise is graded on its own.
+    arm, workspace : Arm, Workspace, optional
+        An instructor's set-up; default as :func:`check_arm_collides`.
 
     Returns
     -------
@@ -211,18 +237,61 @@ def check_coarse_cspace(coarse_cspace: Callable[..., Any]) -> str:
     Examples
     --------
     >>> def coarse_cspace(arm, workspace, resolution_deg):
-    ...     return build_cspace(arm, workspace, resolution_deg).occupied.T
+    ...     return build_cspace(arm, workspace, resolution_deg).occupied
     >>> r = check_coarse_cspace(coarse_cspace)
-    >>> r.state, "transposed" in r.message
+    >>> r.state, "build_cspace" in r.message
     ('failed', True)
     """
     need_function(coarse_cspace, "coarse_cspace")
-    arm, ws = _CS_ARM, _CS_WORKSPACE
+    arm = _CS_ARM if arm is None else arm
+    ws = _CS_WORKSPACE if workspace is None else workspace
+    return with_note(
+        lambda: _coarse_cspace(coarse_cspace, arm, ws),
+        lambda: helper_note(coarse_cspace, {"arm_collides": _check_arm_collides_body}),
+    )
+
+
+def _grown(ws: Workspace, e: float) -> Workspace:
+    """The workspace with every obstacle grown by ``e`` and the walls moved in by ``e``."""
+    obstacles: list[Circle | Rectangle] = []
+    for ob in ws.obstacles:
+        if isinstance(ob, Circle):
+            obstacles.append(Circle(ob.center, max(ob.radius + e, 1e-12)))
+        else:
+            obstacles.append(Rectangle(ob.xmin - e, ob.xmax + e, ob.ymin - e, ob.ymax + e))
+    x0, x1, y0, y1 = ws.bounds
+    return Workspace((x0 + e, x1 - e, y0 + e, y1 - e), tuple(obstacles))
+
+
+def _touching(arm: Arm, ws: Workspace, res: float) -> NDArray[np.bool_]:
+    """Cells within 1e-9 of touching (an instructor's set-up may have exact ties): either
+    answer is right there, whatever the float rounding of one's own geometry."""
+    e = 1e-9 * max(1.0, arm.l1 + arm.l2)
+    return (
+        build_cspace(arm, _grown(ws, e), res).occupied
+        != build_cspace(arm, _grown(ws, -e), res).occupied
+    )
+
+
+def _check_arm_collides_body(fn: Callable[..., Any]) -> str:
+    return check_arm_collides.__wrapped__(fn)
+
+
+def _coarse_cspace(coarse_cspace: Callable[..., Any], arm: Arm, ws: Workspace) -> str:
     for res in (30.0, 15.0):
         expected = build_cspace(arm, ws, res).occupied
         n = expected.shape[0]
         where = f"for {arm_text(arm)} in {_describe_workspace(ws)} at resolution_deg = {res:g}"
-        value = call(coarse_cspace, "coarse_cspace", where, arm, ws, res)
+        value = run(
+            coarse_cspace,
+            "coarse_cspace",
+            where,
+            arm,
+            ws,
+            res,
+            forbidden=_ARM_FORBIDDEN,
+            helpers={"arm_collides": _arm_collides_reference},
+        )
         try:
             got = np.asarray(value)
         except Exception:  # pragma: no cover - exotic return values
@@ -244,7 +313,7 @@ def check_coarse_cspace(coarse_cspace: Callable[..., Any]) -> str:
             raise Fail(
                 f"{where} your coarse_cspace's grid holds {got.dtype} values; expected True/False."
             )
-        wrong = np.argwhere(got != expected)
+        wrong = np.argwhere((got != expected) & ~_touching(arm, ws, res))
         if len(wrong) == 0:
             continue
         i, j = (int(k) for k in wrong[0])

@@ -10,13 +10,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .common import as_number, check
 from .harness import (
     TWO_PI,
     Fail,
-    as_number,
     as_point,
     call,
-    check,
     close,
     need_function,
     num,

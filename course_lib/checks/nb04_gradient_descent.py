@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -11,14 +12,11 @@ from numpy.typing import NDArray
 from ..cspace import CSpace
 from ..descent import gradient_descent
 from ..potential import PotentialField
+from .common import DESCENT, check, collect, helper_note, matching_slip, run, with_note
 from .harness import (
     TWO_PI,
     Fail,
     as_bool,
-    as_point,
-    call,
-    check,
-    close,
     need_function,
     num,
     returned_none,
@@ -27,26 +25,68 @@ from .harness import (
 )
 
 
-def _step_cases() -> list[tuple[NDArray, NDArray, float]]:
-    cases = [(np.array([1.0, 1.0]), np.array([3.0, 4.0]), 0.1)]
+def _step_cases() -> list[tuple[str, NDArray, NDArray, float]]:
     rng = np.random.default_rng(401)
-    for _ in range(20):
+    cases = [("one configuration", np.array([1.0, 1.0]), np.array([3.0, 4.0]), 0.1)]
+    for _ in range(6):
         q = rng.uniform(0, TWO_PI, size=2).round(4)
         force = rng.normal(size=2) * 10 ** rng.uniform(-3, 3)
-        cases.append((q, force, round(float(rng.uniform(0.005, 0.2)), 4)))
+        cases.append(("one configuration", q, force, round(float(rng.uniform(0.005, 0.2)), 4)))
+    for m in (3, 5, 8):
+        q = rng.uniform(0, TWO_PI, size=(m, 2)).round(4)
+        force = rng.normal(size=(m, 2)) * 10 ** rng.uniform(-3, 3, size=(m, 1))
+        cases.append(
+            (f"{m} configurations at once", q, force, round(float(rng.uniform(0.005, 0.2)), 4))
+        )
+    cases.append(
+        ("one configuration where the force is zero", np.array([2.0, 1.0]), np.zeros(2), 0.1)
+    )
+    q = rng.uniform(0, TWO_PI, size=(6, 2)).round(4)
+    force = rng.normal(size=(6, 2))
+    force[[1, 4]] = 0.0
+    cases.append(("6 configurations, two of them where the force is zero", q, force, 0.05))
     return cases
+
+
+def _unit_step(q: NDArray, force: NDArray, step: float) -> NDArray:
+    norm = np.linalg.norm(force, axis=-1, keepdims=True)
+    return q + step * np.divide(force, norm, out=np.zeros_like(force), where=norm > 0)
+
+
+_STEP_SLIPS: list[tuple[Callable[[Any], Any], str]] = [
+    (
+        lambda c: c[1] + c[3] * c[2] / np.linalg.norm(c[2]),
+        "You divided by the length of the whole force array; each configuration's force "
+        "needs its own length (np.linalg.norm(force, axis=-1, keepdims=True)).",
+    ),
+    (
+        lambda c: c[1] + c[3] * c[2],
+        "Divide each force by its length |F| first: only its direction counts.",
+    ),
+    (
+        lambda c: c[1] - c[3] * c[2] / np.linalg.norm(c[2], axis=-1, keepdims=True),
+        "You stepped against the force; go along it.",
+    ),
+    (
+        lambda c: c[3] * c[2] / np.linalg.norm(c[2], axis=-1, keepdims=True),
+        "You returned the step itself; return q plus the step.",
+    ),
+]
 
 
 @check("descent_step")
 def check_descent_step(descent_step: Callable[..., Any]) -> str:
-    """Check ``descent_step(q, force, step) -> new q``: ``q + step * F / |F|``.
+    """Check ``descent_step(q, force, step) -> new q`` for one or many configurations.
 
-    A step of length exactly ``step`` along the force, whatever its size (``F != 0``).
+    ``q`` and ``force`` have shape ``(2,)`` or ``(M, 2)`` (one row per configuration); each
+    configuration moves by exactly ``step`` along its own force, ``q + step * F / |F|``,
+    and one whose force is exactly zero stays where it is (no direction to go; the worked
+    loop of the notebook would divide by zero). ``q`` and ``force`` must not be changed.
 
     Parameters
     ----------
     descent_step : callable
-        The student's function; ``q``, ``force`` are arrays of shape (2,).
+        The student's function.
 
     Returns
     -------
@@ -54,38 +94,67 @@ def check_descent_step(descent_step: Callable[..., Any]) -> str:
 
     Examples
     --------
+    >>> import numpy as np
     >>> def descent_step(q, force, step):
-    ...     return q + step * force  # not normalised
+    ...     return q + step * force / np.linalg.norm(force)  # the worked loop's step
     >>> r = check_descent_step(descent_step)
-    >>> r.state, "length" in r.message
+    >>> r.state, "own length" in r.message
     ('failed', True)
     """
     need_function(descent_step, "descent_step")
     cases = _step_cases()
-    for q, force, step in cases:
-        where = f"for q = {vec(q)}, force = {vec(force)}, step = {step:g}"
-        value = call(descent_step, "descent_step", where, q.copy(), force.copy(), step)
-        got = as_point(value, "descent_step", where, "the new configuration, shape (2,)")
-        norm = float(np.hypot(*force))
-        expected = q + step * force / norm
-        if close(got, expected):
-            continue
-        moved = float(np.hypot(*(got - q)))
-        hint = ""
-        if close(got, q + step * force):
-            hint = (
-                f" Divide the force by its length |F| = {num(norm)} first: only its "
-                "direction counts."
+    for text, q, force, step in cases:
+        where = f"for {text}, q = {vec(q)}, force = {vec(force)}, step = {step:g}"
+        if q.ndim == 2:
+            where = f"for {text} (q and force of shape {q.shape}), step = {step:g}"
+        given_q, given_f = q.copy(), force.copy()
+        value = run(descent_step, "descent_step", where, given_q, given_f, step, forbidden=DESCENT)
+        if not (np.array_equal(given_q, q) and np.array_equal(given_f, force)):
+            raise Fail(
+                f"your descent_step changed the q or force it was given {where}; return a new "
+                "array instead (q + ..., not q += ...)."
             )
-        elif close(got, q - step * force / norm):
-            hint = " You stepped against the force; go along it."
-        elif close(got, step * force / norm):
-            hint = " You returned the step itself; return q plus the step."
-        raise Fail(
-            f"{where} your descent_step moved by {vec(got - q)} (length {num(moved)}); "
-            f"expected a step of length {step:g} along the force, to {vec(expected)}." + hint
+        try:
+            got = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            got = np.asarray(None)
+        if got.shape != q.shape:
+            raise Fail(
+                f"your descent_step returned {show(value)} {where}; expected the new "
+                f"configurations, an array of shape {q.shape}." + returned_none(value)
+            )
+        expected = _unit_step(q, force, step)
+        rows = np.atleast_2d(
+            np.isfinite(got).all(axis=-1)
+            & np.isclose(got, expected, rtol=1e-7, atol=1e-9).all(axis=-1)
         )
-    return f"your descent_step is a unit step along the force times step in all {len(cases)} cases."
+        if rows.all():
+            continue
+        k = int(np.argmin(rows.ravel()))
+        zero = not np.any(np.atleast_2d(force)[k])
+        hint = matching_slip(
+            [((text, q, force, step), got)], _STEP_SLIPS, lambda x, y: bool(np.allclose(x, y))
+        )
+        if zero:
+            hint = (
+                " Where the force is exactly zero there is no direction to step in: leave that "
+                "configuration where it is (dividing by |F| = 0 gives nan)."
+            )
+        g, e, q0 = (np.atleast_2d(v)[k] for v in (got, expected, q))
+        which = f"configuration {k}" if q.ndim == 2 else "q"
+        raise Fail(
+            f"{where} your descent_step moves {which} by {vec(g - q0)}; expected "
+            + (
+                "no move, the force there is zero."
+                if zero
+                else f"a step of length {step:g} along its force, to {vec(e)}."
+            )
+            + hint
+        )
+    return (
+        f"your descent_step makes a step of length step along each force, stays put where "
+        f"the force is zero, and works on one or many configurations ({len(cases)} cases)."
+    )
 
 
 #: The stop rule of the descent exercises (notebook 04): "local_minimum" when the net
@@ -185,15 +254,25 @@ def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
     """
     need_function(is_local_minimum, "is_local_minimum")
     cases = _local_minimum_cases()
-    for text, path, step, window, progress in cases:
-        where = (
+
+    def where(case: tuple[str, NDArray, float, int, float]) -> str:
+        text, path, step, window, progress = case
+        return (
             f"for a path {text} ({len(path)} points) with step = {step:g}, window = {window}, "
             f"min_progress = {progress:g}"
         )
-        value = call(
-            is_local_minimum, "is_local_minimum", where, path.copy(), step, window, progress
-        )
-        got = as_bool(value, "is_local_minimum", where)
+
+    answers = collect(
+        is_local_minimum,
+        "is_local_minimum",
+        cases,
+        where,
+        lambda c: (c[1].copy(), c[2], c[3], c[4]),
+        lambda value, w: as_bool(value, "is_local_minimum", w),
+        forbidden=DESCENT,
+    )
+    for case, got in answers:
+        _, path, step, window, progress = case
         expected, net = _is_local_minimum(path, step, window, progress)
         if got == expected:
             continue
@@ -206,22 +285,70 @@ def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
                 f"path[-1 - window]|, is {num(net)}, {'below' if expected else 'not below'} "
                 f"min_progress * window * step = {num(threshold)}."
             )
-        hint = ""
-        if net is not None:
-            from_start = float(np.hypot(*(path[-1] - path[0]))) < threshold
-            tail = np.diff(path[-1 - window :], axis=0)
-            travelled = float(np.hypot(tail[:, 0], tail[:, 1]).sum()) < threshold
-            if got == from_start != expected and len(path) - 1 > window:
-                hint = (
-                    " Compare with the point window steps back, path[-1 - window], not with "
-                    "the start."
-                )
-            elif got == travelled:
-                hint = " Measure the net displacement, not the distance travelled along the path."
         raise Fail(
-            f"{where} your is_local_minimum returned {got}; expected {expected}: {why}" + hint
+            f"{where(case)} your is_local_minimum returned {got}; expected {expected}: {why}"
+            + matching_slip(answers, _MINIMUM_SLIPS)
         )
     return f"your is_local_minimum gives the right verdict on all {len(cases)} test paths."
+
+
+def _slip_rule(
+    case: tuple[str, NDArray, float, int, float],
+    back: Callable[[NDArray, int], NDArray] = lambda p, w: p[-1 - w],
+    threshold: Callable[[float, int, float], float] = lambda s, w, m: m * w * s,
+    measure: str = "net",
+    window: int | None = None,
+    progress: float | None = None,
+    enough: Callable[[int, int], bool] = lambda m, w: m - 1 >= w,
+) -> bool:
+    _, path, step, w, m = case
+    w = w if window is None else window
+    m = m if progress is None else progress
+    if not enough(len(path), w):
+        return False
+    if measure == "net":
+        size = float(np.hypot(*(path[-1] - back(path, w))))
+    else:
+        tail = np.diff(path[-1 - w :], axis=0)
+        size = float(np.hypot(tail[:, 0], tail[:, 1]).sum())
+    return size < threshold(step, w, m)
+
+
+_MINIMUM_SLIPS: list[tuple[Callable[[Any], Any], str]] = [
+    (
+        lambda c: _slip_rule(c, threshold=lambda s, w, m: m * s),
+        "The threshold is min_progress * window * step: you left window out of it.",
+    ),
+    (
+        lambda c: _slip_rule(c, threshold=lambda s, w, m: m * w),
+        "The threshold is min_progress * window * step: you left step out of it.",
+    ),
+    (
+        lambda c: _slip_rule(c, back=lambda p, w: p[0]),
+        "Compare with the point window steps back, path[-1 - window], not with the start.",
+    ),
+    (
+        lambda c: _slip_rule(c, back=lambda p, w: p[-w], enough=lambda m, w: m >= w),
+        "path[-window] is only window - 1 steps back; the point window steps back is "
+        "path[-1 - window].",
+    ),
+    (
+        lambda c: _slip_rule(c, measure="travelled"),
+        "Measure the net displacement, not the distance travelled along the path.",
+    ),
+    (
+        lambda c: _slip_rule(c, window=10),
+        "Use the window you are given, not a fixed 10.",
+    ),
+    (
+        lambda c: _slip_rule(c, progress=0.3),
+        "Use the min_progress you are given, not a fixed 0.3.",
+    ),
+    (
+        lambda c: _slip_rule(c, enough=lambda m, w: True),
+        "A path of fewer than window steps is too short to judge: return False for it.",
+    ),
+]
 
 
 def _descend_fields() -> list[tuple[str, PotentialField, tuple[float, float], float, int]]:
@@ -236,7 +363,24 @@ def _descend_fields() -> list[tuple[str, PotentialField, tuple[float, float], fl
         ("the same wall with no repulsion (eta = 0)", weak, (1.0, 3.0), 0.05, 2000),
         ("a field with a wall at alpha = 200° and goal (4, 3)", field, (4.0, 1.0), 0.05, 5),
         ("a field with a wall at alpha = 200° and goal (4, 3)", field, (4.0, 3.03), 0.05, 2000),
+        (
+            "a thin wall at alpha = 200° just in front of the goal (3.518, 3)",
+            _thin_wall_field(),
+            (2.0, 3.0),
+            0.05,
+            2000,
+        ),
     ]
+
+
+@functools.lru_cache(maxsize=1)
+def _thin_wall_field() -> PotentialField:
+    """A one-cell wall 0.01 rad before the goal: a step lands in it within step of the goal."""
+    occ = np.zeros((180, 180), dtype=bool)
+    occ[100, 25:155] = True
+    return PotentialField(
+        CSpace.from_occupancy(occ), goal=(3.518, 3.0), zeta=1.0, eta=0.0, rho0=0.5
+    )
 
 
 _DESCEND_HINTS = {
@@ -250,6 +394,19 @@ _DESCEND_HINTS = {
         ' After max_iters steps without any other stop, the status is "max_iterations".'
     ),
 }
+
+
+def _reference_step(q: NDArray, force: NDArray, step: float) -> NDArray:
+    return _unit_step(np.asarray(q, dtype=float), np.asarray(force, dtype=float), step)
+
+
+def _reference_minimum(
+    path: NDArray, step: float, window: int = WINDOW, min_progress: float = MIN_PROGRESS
+) -> bool:
+    return _is_local_minimum(np.asarray(path, dtype=float), step, window, min_progress)[0]
+
+
+_DESCEND_HELPERS = {"descent_step": _reference_step, "is_local_minimum": _reference_minimum}
 
 
 @check("descend")
@@ -280,14 +437,38 @@ def check_descend(descend: Callable[..., Any]) -> str:
     >>> def descend(field, start, step, max_iters):
     ...     r = gradient_descent(field, start, step, max_iters, window=10, min_progress=0.3)
     ...     return r.status, r.path
-    >>> check_descend(descend).passed
-    True
+    >>> r = check_descend(descend)
+    >>> r.state, "gradient_descent" in r.message
+    ('failed', True)
     """
     need_function(descend, "descend")
+    return with_note(
+        lambda: _descend(descend),
+        lambda: helper_note(
+            descend,
+            {
+                "descent_step": check_descent_step.__wrapped__,
+                "is_local_minimum": check_is_local_minimum.__wrapped__,
+            },
+        ),
+    )
+
+
+def _descend(descend: Callable[..., Any]) -> str:
     cases = _descend_fields()
     for text, field, start, step, max_iters in cases:
         where = f"on {text} from start {vec(start)} with step = {step:g}, max_iters = {max_iters}"
-        value = call(descend, "descend", where, field, np.array(start), step, max_iters)
+        value = run(
+            descend,
+            "descend",
+            where,
+            field,
+            np.array(start),
+            step,
+            max_iters,
+            forbidden=DESCENT,
+            helpers=_DESCEND_HELPERS,
+        )
         if not (isinstance(value, (tuple, list)) and len(value) == 2):
             raise Fail(
                 f"your descend returned {show(value)} {where}; expected a pair (status, path)."
@@ -319,6 +500,13 @@ def check_descend(descend: Callable[..., Any]) -> str:
                 f"{where} step {k} of your path has length {num(float(lengths[k - 1]))}; "
                 f"every step must have length step = {step:g} (a unit step along the force, "
                 "times step)."
+            )
+        if status == "reached" and ref.status == "collision" and len(path_arr) == len(ref.path):
+            raise Fail(
+                f"{where} your descend stopped with 'reached' after {len(path_arr) - 1} steps, "
+                f"but that last step lands in an obstacle: expected 'collision'. Test "
+                '"collision" before "reached": a configuration in an obstacle is a collision '
+                "even within step of the goal."
             )
         if status != ref.status:
             raise Fail(

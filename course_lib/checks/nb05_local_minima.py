@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -9,10 +10,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..wavefront import wavefront_path
+from .common import MOORE, check, run, scenarios
 from .harness import (
     Fail,
-    call,
-    check,
     clean,
     config,
     need_function,
@@ -22,8 +22,6 @@ from .harness import (
     vec,
 )
 from .nb04_gradient_descent import _descend_fields
-
-_MOORE = [(di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
 
 
 def _grid_minima(pot: NDArray) -> list[tuple[int, int]]:
@@ -50,8 +48,12 @@ def _minima_grids() -> list[tuple[str, NDArray]]:
     crafted[1, 1], crafted[2, 2] = 2.0, 3.0  # [2, 2] is lower than its 4 neighbours only
     crafted[1, 2] = crafted[2, 1] = 5.0
     crafted[3:, 3:] = np.inf  # an occupied block
+    flat = np.full((5, 7), 4.0) + 0.1 * np.arange(7)
+    flat[1:3, 1:3] = 1.0  # a 2 x 2 plateau: all four are minima (ties count)
+    flat[4, 6] = flat[3, 6] = 0.5  # two tied minima at the edge
     return [
         ("a 6 x 6 test potential with a block of occupied (inf) cells", crafted),
+        ("a 5 x 7 test potential with a flat 2 x 2 valley floor", flat),
         ("a smooth 24 x 24 test potential", bumps),
         ("the 36 x 36 field of a wall at alpha = 200° (occupied cells are inf)", pot),
     ]
@@ -59,7 +61,7 @@ def _minima_grids() -> list[tuple[str, NDArray]]:
 
 def _lowest_neighbour(pot: NDArray, i: int, j: int) -> tuple[tuple[int, int], float]:
     best, where = np.inf, (i, j)
-    for di, dj in _MOORE:
+    for di, dj in MOORE:
         a, b = i + di, j + dj
         if 0 <= a < pot.shape[0] and 0 <= b < pot.shape[1] and pot[a, b] < best:
             best, where = float(pot[a, b]), (a, b)
@@ -96,7 +98,7 @@ def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
     grids = _minima_grids()
     for text, pot in grids:
         where = f"for {text}"
-        value = call(grid_local_minima, "grid_local_minima", where, pot.copy())
+        value = run(grid_local_minima, "grid_local_minima", where, pot.copy())
         try:
             got = {(int(i), int(j)) for i, j in value}
         except Exception:
@@ -128,33 +130,66 @@ def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
             i, j = missing[0]
             (a, b), low = _lowest_neighbour(pot, i, j)
             edge = i in (0, pot.shape[0] - 1) or j in (0, pot.shape[1] - 1)
+            tie = (
+                " It ties with that neighbour, and ties count: a minimum is no higher than "
+                "its neighbours."
+                if low == pot[i, j]
+                else ""
+            )
             lead = (
                 f"cell [{i}, {j}] (value {num(float(pot[i, j]))}) is a local minimum, no "
                 f"neighbour is lower (the lowest is {num(low)}), but it is not in your list"
                 + ("; the grid does not wrap, so an edge cell has fewer neighbours" if edge else "")
             )
-        raise Fail(f"{where}, {lead} ({len(got)} cells listed, {len(expected)} expected).")
+        raise Fail(
+            f"{where}, {lead} ({len(got)} cells listed, {len(expected)} expected)."
+            + ("" if extra else tie)
+        )
     return f"your grid_local_minima finds exactly the local minima of all {len(grids)} test grids."
 
 
-def _scenarios() -> Any:
-    from .. import scenarios
+#: Scenario fields that tune the planner without changing the task.
+_TUNING = ("zeta", "eta", "rho0", "step", "resolution_deg", "aggregate")
+#: How far (workspace units) a point or a length must move to make a different task.
+_MOVE = 0.5
 
-    return scenarios
+
+def _task_changes(sc: Any, given: Any) -> list[str]:
+    """What in arm, start, goal and elbows differs from ``given`` by a real amount."""
+    out = []
+    for name in ("start", "goal"):
+        if math.dist(getattr(sc, name), getattr(given, name)) >= _MOVE:
+            out.append(name)
+    a, b = sc.arm, given.arm
+    if max(abs(a.l1 - b.l1), abs(a.l2 - b.l2), math.dist(a.base, b.base)) >= _MOVE:
+        out.append("arm")
+    for name in ("start_elbow", "goal_elbow"):
+        if getattr(sc, name) != getattr(given, name):
+            out.append(name)
+    return out
 
 
 @check("find_trap")
-def check_find_trap(find_trap: Callable[[], Any]) -> str:
-    """Check ``find_trap() -> Scenario``: a set-up in the course workspace that traps descent.
+def check_find_trap(
+    find_trap: Callable[[], Any], scenario: Any = None, workspace: Any = None
+) -> str:
+    """Check ``find_trap() -> Scenario``: a set-up of one's own that traps gradient descent.
 
-    The scenario must keep the course workspace (``scenarios.DEFAULT.workspace``), differ
-    from ``scenarios.LOCAL_MINIMUM``, have a free start and goal, and gradient descent from
-    its start must end ``"local_minimum"`` while the wave-front still finds a path.
+    The scenario must keep the workspace (default ``scenarios.DEFAULT.workspace``), set a
+    different task from ``scenario`` (default ``scenarios.LOCAL_MINIMUM``): a start or goal
+    moved, or an arm changed, by at least 0.5 units, or another elbow; changing only gains,
+    the step, the grid or the aggregate, or moving a point by a rounding error, does not
+    count. Start and goal must be free, gradient descent from the start must end
+    ``"local_minimum"``, and the wave-front must still find a path.
 
     Parameters
     ----------
     find_trap : callable
         The student's function, called with no arguments.
+    scenario : Scenario, optional
+        The trap the course shows (default ``scenarios.LOCAL_MINIMUM``).
+    workspace : Workspace, optional
+        The workspace to keep (default ``scenarios.DEFAULT.workspace``).
 
     Returns
     -------
@@ -162,26 +197,45 @@ def check_find_trap(find_trap: Callable[[], Any]) -> str:
 
     Examples
     --------
-    >>> def find_trap():
-    ...     raise NotImplementedError()
-    >>> check_find_trap(find_trap).state
-    'todo'
+    >>> from course_lib import scenarios
+    >>> check_find_trap(lambda: scenarios.LOCAL_MINIMUM.with_(eta=0.02)).message[:40]
+    'Your scenario is scenarios.LOCAL_MINIMUM'
     """
     need_function(find_trap, "find_trap")
-    sc = call(find_trap, "find_trap", "when called")
-    sc_mod = _scenarios()
+    sc_mod = scenarios()
+    given = sc_mod.LOCAL_MINIMUM if scenario is None else scenario
+    ws = sc_mod.DEFAULT.workspace if workspace is None else workspace
+    named = "scenarios.LOCAL_MINIMUM" if scenario is None else "the set-up you were given"
+    sc = run(find_trap, "find_trap", "when called")
     if not isinstance(sc, sc_mod.Scenario):
         raise Fail(
             f"your find_trap returned {show(sc)}; expected a Scenario, e.g. "
             "scenarios.DEFAULT.with_(start=..., goal=...)." + returned_none(sc)
         )
-    if sc.workspace != sc_mod.DEFAULT.workspace:
+    if sc.workspace != ws:
         raise Fail(
             "your scenario changes the workspace; keep the course's (scenarios.DEFAULT."
-            "workspace) and change the arm, the start, the goal or the gains."
+            "workspace) and change the arm, the start, the goal or an elbow."
         )
-    if sc == sc_mod.LOCAL_MINIMUM:
-        raise Fail("that is scenarios.LOCAL_MINIMUM itself; find a trap of your own.")
+    if not _task_changes(sc, given):
+        tuned = [name for name in _TUNING if getattr(sc, name) != getattr(given, name)]
+        moved = [
+            name for name in ("start", "goal") if getattr(sc, name) != getattr(given, name)
+        ] + (["arm"] if sc.arm != given.arm else [])
+        if tuned:
+            what = ", ".join(tuned)
+            raise Fail(
+                f"your scenario is {named} with only {what} changed: that "
+                "tunes the planner on the same task. Set a task of your own: change the arm, "
+                "the start, the goal or an elbow."
+            )
+        if moved:
+            raise Fail(
+                f"your scenario moves the {' and '.join(moved)} of {named} by "
+                f"less than {_MOVE:g} units, which is the same task; a trap of your own "
+                "needs a real change of the arm, the start, the goal or an elbow."
+            )
+        raise Fail(f"that is {named} itself; find a trap of your own.")
     if sc.resolution_deg < 0.5:
         raise Fail(
             f"your scenario's resolution_deg = {sc.resolution_deg:g} makes a very large grid; "
@@ -214,7 +268,8 @@ def check_find_trap(find_trap: Callable[[], Any]) -> str:
             "finds none); a trap is a set-up where a path exists and descent still misses it."
         )
     return (
-        f"gradient descent stops in a local minimum at {config(result.path[-1])} after "
+        f"your scenario traps gradient descent: it stops in a local minimum at "
+        f"{config(result.path[-1])} after "
         f"{result.iterations} steps, although the wave-front finds a path of "
         f"{wave.iterations} steps."
     )

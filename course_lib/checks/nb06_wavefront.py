@@ -2,22 +2,19 @@
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .common import MOORE, WAVE, check, run, wave_labels
 from .harness import (
     Fail,
-    call,
-    check,
     need_function,
     returned_none,
     show,
 )
-from .nb05_local_minima import _MOORE
 
 #: The small grid of the by-hand exercise of notebook 06 (True = obstacle).
 HAND_WAVE_OCCUPIED: NDArray[np.bool_] = np.array(
@@ -37,22 +34,8 @@ HAND_WAVE_OCCUPIED.flags.writeable = False
 HAND_WAVE_GOAL: tuple[int, int] = (2, 2)
 
 
-def _wave_labels(
-    occupied: NDArray, goal: tuple[int, int], moves: list[tuple[int, int]] = _MOORE
-) -> NDArray:
-    """Breadth-first wave labels on a small grid (no wrap): a slow, obvious reference."""
-    occ = np.asarray(occupied, dtype=bool)
-    lab = np.where(occ, 1, 0)
-    lab[goal] = 2
-    todo = deque([goal])
-    while todo:
-        i, j = todo.popleft()
-        for di, dj in moves:
-            a, b = i + di, j + dj
-            if 0 <= a < occ.shape[0] and 0 <= b < occ.shape[1] and lab[a, b] == 0:
-                lab[a, b] = lab[i, j] + 1
-                todo.append((a, b))
-    return lab
+#: What the wave exercises may not call: the library's wave, or the notebook's worked one.
+_WAVE_FORBIDDEN = (*WAVE, "wave_by_hand")
 
 
 def _wave_grids() -> list[tuple[str, NDArray, tuple[int, int]]]:
@@ -68,10 +51,14 @@ def _wave_grids() -> list[tuple[str, NDArray, tuple[int, int]]]:
     g2[0, 0] = False
     g2[5:8, 7:10] = True
     g2[6, 8] = False  # a sealed pocket: stays 0
+    g3 = np.zeros((6, 9), dtype=bool)
+    g3[1:5, 4] = True  # a wall the wave passes round, or across the edges on the torus
+    g3[0, 7] = g3[5, 1] = True
     return [
         ("the 6 x 6 grid of the by-hand exercise", np.array(HAND_WAVE_OCCUPIED), HAND_WAVE_GOAL),
         ("a 7 x 7 test grid", g1, (0, 0)),
         ("an 8 x 10 test grid", g2, (0, 0)),
+        ("a 6 x 9 test grid", g3, (2, 1)),
     ]
 
 
@@ -93,8 +80,32 @@ def _as_grid(value: Any, shape: tuple[int, int], fname: str, where: str) -> NDAr
     return got.astype(int)
 
 
+def _neighbour_labels(
+    grid: NDArray, i: int, j: int, wrap: bool, moves: tuple[tuple[int, int], ...] = MOORE
+) -> list[tuple[tuple[int, int], int, bool]]:
+    """``((a, b), label, across an edge)`` of each neighbour of ``[i, j]``."""
+    n, m = grid.shape
+    out = []
+    for di, dj in moves:
+        a, b = i + di, j + dj
+        inside = 0 <= a < n and 0 <= b < m
+        if inside or wrap:
+            out.append(((a % n, b % m), int(grid[a % n, b % m]), not inside))
+    return out
+
+
+def _is_four_wave(got: NDArray, wrap: bool) -> bool:
+    """Every reached cell but the goal has a 4-neighbour exactly one lower."""
+    four = ((-1, 0), (1, 0), (0, -1), (0, 1))
+    for i, j in np.argwhere(got > 2):
+        labels = [v for _, v, _ in _neighbour_labels(got, int(i), int(j), wrap, four)]
+        if got[i, j] - 1 not in labels:
+            return False
+    return True
+
+
 def _first_wrong_wave_cell(
-    got: NDArray, expected: NDArray, occupied: NDArray, goal: tuple[int, int]
+    got: NDArray, expected: NDArray, occupied: NDArray, goal: tuple[int, int], wrap: bool = False
 ) -> str | None:
     wrong = np.argwhere(got != expected)
     if len(wrong) == 0:
@@ -114,16 +125,28 @@ def _first_wrong_wave_cell(
         return f"{cell}: it is an obstacle, and obstacles are labelled 1."
     if v == 0:
         return f"{cell}: the wave never reaches it (it is walled in), so it stays 0."
-    best = None
-    for di, dj in _MOORE:
-        a, b = i + di, j + dj
-        if 0 <= a < expected.shape[0] and 0 <= b < expected.shape[1] and expected[a, b] == v - 1:
-            best = (a, b)
-            if a != i and b != j:
-                break
-    a, b = best if best else (i, j)
-    four = _wave_labels(occupied, goal, [(-1, 0), (1, 0), (0, -1), (0, 1)])
-    if np.array_equal(got, four):
+    around = _neighbour_labels(expected, i, j, wrap)
+    best = next((c for c, lab, _ in around if lab == v - 1), (i, j))
+    a, b = best
+    if wrap and np.array_equal(got, wave_labels(occupied, goal, wrap=False)):
+        return (
+            f"{cell}: on the torus the wave also spreads across the edges (a step off one "
+            "edge comes back on the opposite one), so take the neighbours' indices modulo "
+            "the grid's shape when wrap is True."
+        )
+    theirs = _neighbour_labels(got, i, j, True)
+    if (
+        not wrap
+        and w > 2
+        and any(lab == w - 1 and edge for _, lab, edge in theirs)
+        and not any(lab == w - 1 and not edge for _, lab, edge in theirs)
+    ):
+        return (
+            f"{cell}: yours reaches it across the grid's edge. Without wrap there is no "
+            "neighbour off the grid; negative indices wrap round in numpy (grid[-1] is the "
+            "last row), so test 0 <= index as well as index < size."
+        )
+    if w > v and _is_four_wave(got, wrap):
         return (
             f"{cell}, one more than its diagonal neighbour [{a}, {b}]: diagonal moves count too "
             "(Moore neighbourhood, 8 cells around each cell)."
@@ -162,9 +185,9 @@ def check_hand_wave(hand_wave: Callable[[], Any]) -> str:
     """
     need_function(hand_wave, "hand_wave")
     occ = np.array(HAND_WAVE_OCCUPIED)
-    expected = _wave_labels(occ, HAND_WAVE_GOAL)
+    expected = wave_labels(occ, HAND_WAVE_GOAL)
     where = _hand_wave_text()
-    value = call(hand_wave, "hand_wave", where)
+    value = run(hand_wave, "hand_wave", where, forbidden=_WAVE_FORBIDDEN)
     got = _as_grid(value, occ.shape, "hand_wave", where)
     wrong = _first_wrong_wave_cell(got, expected, occ, HAND_WAVE_GOAL)
     if wrong:
@@ -175,12 +198,15 @@ def check_hand_wave(hand_wave: Callable[[], Any]) -> str:
 
 @check("label_wavefront")
 def check_label_wavefront(label_wavefront: Callable[..., Any]) -> str:
-    """Check ``label_wavefront(occupied, goal_cell) -> int grid``, the wave-front labels.
+    """Check ``label_wavefront(occupied, goal_cell, wrap) -> int grid``, on a grid or a torus.
 
     ``occupied`` is a bool array (rows, columns), ``goal_cell`` a pair ``(row, column)``.
-    The labels must equal the breadth-first labels of the notes: obstacles 1, goal 2, every
-    reached cell 2 + its number of Moore (8-neighbour) steps to the goal, unreached free
-    cells 0; no wrap. The input must not be changed.
+    The labels must equal the wave of the notes: obstacles 1, goal 2, every reached cell
+    2 + its number of Moore (8-neighbour) steps to the goal, unreached free cells 0; with
+    ``wrap=True`` the grid's opposite edges are joined (a torus, as the C-space is), with
+    ``wrap=False`` they are not. Compared with :func:`course_lib.wavefront.wave_labels`,
+    which the answer may not call (nor the notebook's ``wave_by_hand``). The input must not
+    be changed. Besides the grids the notebook shows, the check uses a seeded random grid.
 
     Parameters
     ----------
@@ -193,33 +219,54 @@ def check_label_wavefront(label_wavefront: Callable[..., Any]) -> str:
 
     Examples
     --------
-    >>> from course_lib.cspace import CSpace
-    >>> from course_lib.wavefront import wavefront
-    >>> def label_wavefront(occupied, goal_cell):
-    ...     cs = CSpace.from_occupancy(occupied)  # square grids only
-    ...     return wavefront(cs, cs.q_of(*goal_cell))
+    >>> from collections import deque
+    >>> def label_wavefront(occupied, goal_cell, wrap):  # ignores wrap
+    ...     grid = np.where(occupied, 1, 0)
+    ...     grid[goal_cell] = 2
+    ...     todo = deque([tuple(goal_cell)])
+    ...     while todo:
+    ...         i, j = todo.popleft()
+    ...         for a in (i - 1, i, i + 1):
+    ...             for b in (j - 1, j, j + 1):
+    ...                 inside = 0 <= a < grid.shape[0] and 0 <= b < grid.shape[1]
+    ...                 if inside and grid[a, b] == 0:
+    ...                     grid[a, b] = grid[i, j] + 1
+    ...                     todo.append((a, b))
+    ...     return grid
     >>> r = check_label_wavefront(label_wavefront)
-    >>> r.state, "8 x 10" in r.message
+    >>> r.state, "modulo" in r.message
     ('failed', True)
     """
     need_function(label_wavefront, "label_wavefront")
     grids = _wave_grids()
-    for text, occ, goal in grids:
-        where = f"for {text} with the goal at {goal}"
+    runs = [(text, occ, goal, wrap) for wrap in (False, True) for text, occ, goal in grids]
+    for text, occ, goal, wrap in runs:
+        where = f"for {text} with the goal at {goal} and wrap={wrap}"
         given = occ.copy()
-        value = call(label_wavefront, "label_wavefront", where, given, goal)
+        value = run(
+            label_wavefront,
+            "label_wavefront",
+            where,
+            given,
+            goal,
+            wrap,
+            forbidden=_WAVE_FORBIDDEN,
+        )
         got = _as_grid(value, occ.shape, "label_wavefront", where)
         if not np.array_equal(given, occ):
             raise Fail(
                 f"your label_wavefront changed the occupied grid it was given {where}; build a "
                 "new grid for the labels instead."
             )
-        expected = _wave_labels(occ, goal)
-        wrong = _first_wrong_wave_cell(got, expected, occ, goal)
+        expected = wave_labels(occ, goal, wrap=wrap)
+        wrong = _first_wrong_wave_cell(got, expected, occ, goal, wrap)
         if wrong:
             n = int(np.count_nonzero(got != expected))
             raise Fail(f"{where}, {wrong[:-1]} ({n} of {occ.size} cells differ).")
-    return f"your label_wavefront labels all {len(grids)} test grids exactly as the notes do."
+    return (
+        f"your label_wavefront labels all {len(grids)} test grids exactly as the notes do, "
+        "with and without wrap-around."
+    )
 
 
 def _descend_wave_cases() -> list[tuple[str, NDArray, tuple[int, int], tuple[int, int]]]:
@@ -231,11 +278,16 @@ def _descend_wave_cases() -> list[tuple[str, NDArray, tuple[int, int], tuple[int
             [(0, 5), (4, 0), (5, 3), (4, 5)],
             [(2, 0), (6, 0), (6, 6), (4, 4), (0, 0), (1, 1)],
             [(7, 0), (6, 8), (3, 4), (2, 9)],
+            [(0, 8), (5, 8), (3, 3)],
         ),
     ):
-        lab = _wave_labels(occ, goal)
+        lab = wave_labels(occ, goal)
         for start in starts:
             out.append((text, lab, goal, start))
+    # an open grid, goal in the bottom-left corner: from the top row, the cell "above"
+    # (row -1, the bottom row to numpy) is labelled one lower, so a missing 0 <= test shows
+    open_grid = np.zeros((5, 6), dtype=bool)
+    out.append(("an open 5 x 6 test grid", wave_labels(open_grid, (4, 0)), (4, 0), (0, 5)))
     return out
 
 
@@ -269,7 +321,9 @@ def check_descend_wave(descend_wave: Callable[..., Any]) -> str:
     for text, lab, goal, start in cases:
         v0 = int(lab[start])
         where = f"for {text} (goal {goal}) from the start cell {start}, labelled {v0}"
-        value = call(descend_wave, "descend_wave", where, lab.copy(), start)
+        value = run(
+            descend_wave, "descend_wave", where, lab.copy(), start, forbidden=_WAVE_FORBIDDEN
+        )
         try:
             cells = [(int(i), int(j)) for i, j in value]
         except Exception:
@@ -295,10 +349,16 @@ def check_descend_wave(descend_wave: Callable[..., Any]) -> str:
             inside = 0 <= a < lab.shape[0] and 0 <= b < lab.shape[1]
             if not inside or max(abs(a - i), abs(b - j)) != 1 or lab[a, b] != lab[i, j] - 1:
                 got = f"{int(lab[a, b])}" if inside else "off the grid"
+                hint = ""
+                if min(a, b) < 0:
+                    hint = (
+                        " Negative indices wrap round in numpy (grid[-1] is the last row), "
+                        "so test 0 <= i + di as well as i + di < size."
+                    )
                 raise Fail(
                     f"{where}, step {k + 1} of your path goes from [{i}, {j}] ({int(lab[i, j])}) "
                     f"to [{a}, {b}] ({got}); each step must go to a Moore neighbour exactly "
-                    "one lower."
+                    "one lower." + hint
                 )
         last = cells[-1]
         if lab[last] != 2:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -11,27 +10,18 @@ from numpy.typing import NDArray
 
 from ..kinematics import Arm
 from ..wavefront import wavefront_path
+from .common import as_number, check, helper_note, line, matching_slip, run, scenarios, with_note
 from .harness import (
     TWO_PI,
     Fail,
     arm_text,
-    as_number,
-    call,
-    check,
     close,
     need_function,
     num,
     returned_none,
     show,
+    vec,
 )
-from .nb04_gradient_descent import _line
-from .nb05_local_minima import _scenarios
-
-
-def _joint_length(path: NDArray) -> float:
-    d = np.diff(np.asarray(path, dtype=float), axis=0)
-    d = (d + np.pi) % TWO_PI - np.pi
-    return float(np.hypot(d[:, 0], d[:, 1]).sum())
 
 
 def _joint_paths() -> list[tuple[str, NDArray]]:
@@ -39,7 +29,7 @@ def _joint_paths() -> list[tuple[str, NDArray]]:
     walk = np.cumsum(rng.normal(scale=0.05, size=(60, 2)), axis=0) + [6.1, 0.2]
     return [
         ("[(0, 0), (0.3, 0.4)]", np.array([[0.0, 0.0], [0.3, 0.4]])),
-        ("of 10 steps of 0.1 along alpha", _line((1.0, 2.0), (1, 0), 10, 0.1)),
+        ("of 10 steps of 0.1 along alpha", line((1.0, 2.0), (1, 0), 10, 0.1)),
         ("of a single point", np.array([[1.0, 2.0]])),
         ("crossing alpha = 0 (from 6.2 to 0.05 rad)", np.array([[6.2, 1.0], [0.05, 1.0]])),
         (
@@ -50,14 +40,65 @@ def _joint_paths() -> list[tuple[str, NDArray]]:
     ]
 
 
+def _wrapped_steps(path: NDArray) -> NDArray:
+    d = np.diff(np.asarray(path, dtype=float), axis=0)
+    return (d + np.pi) % TWO_PI - np.pi
+
+
+def _joint_travel(path: NDArray) -> NDArray:
+    return np.abs(_wrapped_steps(path)).sum(axis=0)
+
+
+_JOINT_SLIPS: list[tuple[Callable[[Any], Any], str]] = [
+    (
+        lambda p: np.abs(np.diff(p, axis=0)).sum(axis=0),
+        "You counted a jump across 0/360° as a long turn: wrap each step's difference into "
+        "[-pi, pi) first.",
+    ),
+    (
+        lambda p: _wrapped_steps(p).sum(axis=0),
+        "A joint that turns back and forth travels both ways: add up the sizes (absolute "
+        "values) of its steps, not the signed steps.",
+    ),
+    (
+        lambda p: np.abs(np.diff(p, axis=0) % TWO_PI).sum(axis=0),
+        "Wrap into [-pi, pi), not [0, 2*pi): a small turn backwards is a small step, not "
+        "almost a full turn.",
+    ),
+    (
+        lambda p: np.degrees(_joint_travel(p)),
+        "Stay in radians.",
+    ),
+]
+
+
+def _as_travel(value: Any, where: str) -> NDArray:
+    if isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(value, bool):
+        raise Fail(
+            f"your path_length_joint returned one number, {show(value)}, {where}; expected "
+            "two, how far alpha turns and how far beta turns. (The Euclidean length in "
+            "joint space mixes the two motors' work into one number.)"
+        )
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        arr = np.asarray(None)
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise Fail(
+            f"your path_length_joint returned {show(value)} {where}; expected a pair "
+            "(alpha's travel, beta's travel) in radians." + returned_none(value)
+        )
+    return arr
+
+
 @check("path_length_joint")
 def check_path_length_joint(path_length_joint: Callable[..., Any]) -> str:
-    """Check ``path_length_joint(path) -> float``, a path's length in joint space.
+    """Check ``path_length_joint(path) -> (travel of alpha, travel of beta)``, radians.
 
-    The sum of the Euclidean lengths of its steps in ``(alpha, beta)`` radians, each step
-    taken the short way round: angles are periodic, so each difference is wrapped into
-    ``[-pi, pi)`` first (a wave-front path with ``wrap=True`` jumps from near ``2*pi`` to
-    near 0). ``path`` is an array of shape (M, 2); one point has length 0.
+    How far each joint turns along a path of shape (M, 2): the sum of the sizes of its
+    steps, each taken the short way round (the difference wrapped into ``[-pi, pi)``, so a
+    step across 0/360° is short). A joint that turns back and forth travels both ways. One
+    point: ``(0, 0)``. Besides small paths, a seeded random walk.
 
     Parameters
     ----------
@@ -70,52 +111,83 @@ def check_path_length_joint(path_length_joint: Callable[..., Any]) -> str:
 
     Examples
     --------
-    >>> def path_length_joint(path):
-    ...     return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())  # no wrap
+    >>> def path_length_joint(path):  # the Euclidean length, one number
+    ...     return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
     >>> r = check_path_length_joint(path_length_joint)
-    >>> r.state, "[-pi, pi)" in r.message
+    >>> r.state, "one number" in r.message
     ('failed', True)
     """
     need_function(path_length_joint, "path_length_joint")
     cases = _joint_paths()
+    answers = []
     for text, path in cases:
         where = f"for the path {text}"
-        value = call(path_length_joint, "path_length_joint", where, path.copy())
-        got = as_number(value, "path_length_joint", where, "a length (a number)")
-        expected = _joint_length(path)
+        value = run(path_length_joint, "path_length_joint", where, path.copy())
+        answers.append((path, _as_travel(value, where)))
+    for (text, path), (_, got) in zip(cases, answers):
+        expected = _joint_travel(path)
         if close(got, expected):
             continue
-        d = np.diff(path, axis=0)
-        hint = ""
-        if close(got, float(np.hypot(d[:, 0], d[:, 1]).sum())):
-            hint = (
-                " You counted a jump across 0/360° as a long step: wrap each difference into "
-                "[-pi, pi) first, e.g. (d + pi) % (2 * pi) - pi."
-            )
-        elif close(got, float(np.abs((d + np.pi) % TWO_PI - np.pi).sum())):
-            hint = " Use each step's Euclidean length, sqrt(dalpha^2 + dbeta^2)."
-        elif close(got, math.degrees(expected)):
-            hint = " Stay in radians."
+        hint = matching_slip(answers, _JOINT_SLIPS, lambda x, y: close(x, y))
         raise Fail(
-            f"{where} your path_length_joint returned {num(got)}; expected {num(expected)} rad."
-            + hint
+            f"for the path {text} your path_length_joint returned {vec(got)}; alpha turns "
+            f"{num(expected[0])} rad and beta {num(expected[1])} rad." + hint
         )
-    return f"your path_length_joint is right for all {len(cases)} test paths, across 0/360° too."
+    return (
+        f"your path_length_joint is right for all {len(cases)} test paths, across 0/360° "
+        "and back and forth."
+    )
 
 
-def _tip_length(arm: Arm, path: NDArray) -> float:
+def _tip_length(arm: Arm, path: NDArray, substeps: int = 1) -> float:
     path = np.asarray(path, dtype=float)
+    if len(path) > 1 and substeps > 1:
+        t = np.arange(substeps)[None, :, None] / substeps
+        fine = path[:-1, None, :] + t * _wrapped_steps(path)[:, None, :]
+        path = np.concatenate([fine.reshape(-1, 2), path[-1:]])
     tips = arm.forward(path[:, 0], path[:, 1])[1]
     d = np.diff(tips, axis=0)
     return float(np.hypot(d[:, 0], d[:, 1]).sum())
 
 
+def _tip_length_long_way(arm: Arm, path: NDArray, substeps: int) -> float:
+    path = np.asarray(path, dtype=float)
+    t = np.linspace(0, 1, substeps + 1)[:-1][None, :, None]
+    fine = path[:-1, None, :] + t * np.diff(path, axis=0)[:, None, :]
+    fine = np.concatenate([fine.reshape(-1, 2), path[-1:]])
+    return _tip_length(arm, fine)
+
+
+def _workspace_cases() -> list[tuple[str, Arm, NDArray, int]]:
+    arm = Arm(35, 35, base=(50, 10))
+    rng = np.random.default_rng(702)
+    other = Arm(40, 25, base=(30, 20))
+    cases = [(text, arm, path, 1) for text, path in _joint_paths()[:3]]
+    quarter = line((0.0, 0.0), (1, 0), 9, np.pi / 18)
+    cases += [
+        ("turning alpha by 90° in 9 steps with beta = 0", arm, quarter, 1),
+        ("turning alpha by 90° in 9 steps with beta = 0", arm, quarter, 4),
+        ("of one step of 90° in alpha", arm, quarter[[0, -1]], 1),
+        ("of one step of 90° in alpha", arm, quarter[[0, -1]], 12),
+        ("crossing alpha = 0 (from 6.2 to 0.05 rad)", other, _joint_paths()[3][1], 5),
+        ("crossing beta = 0 twice", other, _joint_paths()[4][1], 3),
+        ("of a single point", other, np.array([[1.0, 2.0]]), 6),
+    ]
+    walk = np.mod(np.cumsum(rng.normal(scale=0.3, size=(12, 2)), axis=0) + [6.0, 0.1], TWO_PI)
+    cases.append(("of a 12-point random walk of big steps", other, walk, 7))
+    return cases
+
+
 @check("path_length_workspace")
 def check_path_length_workspace(path_length_workspace: Callable[..., Any]) -> str:
-    """Check ``path_length_workspace(arm, path) -> float``, the length the tip travels.
+    """Check ``path_length_workspace(arm, path, substeps=1) -> float``, the tip's travel.
 
-    The sum of the distances between the tip positions (by :meth:`Arm.forward`) of
-    consecutive configurations of ``path`` (shape (M, 2), radians), in workspace units.
+    Each joint-space step of ``path`` (shape (M, 2), radians) is split into ``substeps``
+    equal parts, taken the short way round (the difference wrapped into ``[-pi, pi)``);
+    the answer is the sum of the straight distances between the tip positions of
+    consecutive points of that finer path, in workspace units. With ``substeps=1`` it is
+    the chord length between the path's own samples; as ``substeps`` grows it tends to the
+    length of the arc the tip really traces between samples.
 
     Parameters
     ----------
@@ -128,45 +200,50 @@ def check_path_length_workspace(path_length_workspace: Callable[..., Any]) -> st
 
     Examples
     --------
-    >>> def path_length_workspace(arm, path):
+    >>> def path_length_workspace(arm, path, substeps=1):  # ignores substeps
     ...     tips = arm.forward(path[:, 0], path[:, 1])[1]
     ...     return float(np.linalg.norm(np.diff(tips, axis=0), axis=1).sum())
-    >>> check_path_length_workspace(path_length_workspace).passed
-    True
+    >>> r = check_path_length_workspace(path_length_workspace)
+    >>> r.state, "substeps" in r.message
+    ('failed', True)
     """
     need_function(path_length_workspace, "path_length_workspace")
-    arm = Arm(35, 35, base=(50, 10))
-    cases = [(text, arm, path) for text, path in _joint_paths()]
-    cases.insert(
-        1,
-        (
-            "turning alpha by 90° in 9 steps with beta = 0",
-            arm,
-            _line((0.0, 0.0), (1, 0), 9, np.pi / 18),
-        ),
-    )
-    for text, arm_, path in cases:
-        where = f"for {arm_text(arm_)} and the path {text}"
-        value = call(path_length_workspace, "path_length_workspace", where, arm_, path.copy())
+    cases = _workspace_cases()
+    for text, arm_, path, substeps in cases:
+        where = f"for {arm_text(arm_)}, the path {text} and substeps = {substeps}"
+        value = run(
+            path_length_workspace, "path_length_workspace", where, arm_, path.copy(), substeps
+        )
         got = as_number(value, "path_length_workspace", where, "a length (a number)")
-        expected = _tip_length(arm_, path)
+        expected = _tip_length(arm_, path, substeps)
         if close(got, expected, 100):
             continue
         hint = ""
         elbows = arm_.forward(path[:, 0], path[:, 1])[0]
-        if close(got, float(np.hypot(*np.diff(elbows, axis=0).T).sum()), 100):
+        if substeps > 1 and close(got, _tip_length(arm_, path), 100):
+            hint = (
+                " That is the chord length between the path's own samples: split each "
+                "joint-space step into substeps equal parts first (the tip moves on an arc "
+                "between samples, and the chord is shorter)."
+            )
+        elif substeps > 1 and close(got, _tip_length_long_way(arm_, path, substeps), 100):
+            hint = (
+                " You split the steps the long way round across 0/360°: wrap each step's "
+                "difference into [-pi, pi) before dividing it into parts."
+            )
+        elif close(got, float(np.hypot(*np.diff(elbows, axis=0).T).sum()), 100):
             hint = " That is the elbow's path; measure the tip's."
-        elif close(got, _joint_length(path), 100) or close(
+        elif close(got, float(np.hypot(*_wrapped_steps(path).T).sum()), 100) or close(
             got, float(np.hypot(*np.diff(path, axis=0).T).sum()), 100
         ):
             hint = " That is the joint-space length; measure the tip's path in the workspace."
-        elif close(got, _tip_length(arm_, path * [1, -1]), 100):
+        elif close(got, _tip_length(arm_, path * [1, -1], substeps), 100):
             hint = " Link 2 points along alpha - beta, not alpha + beta."
         raise Fail(
             f"{where} your path_length_workspace returned {num(got)}; the tip travels "
             f"{num(expected)} units." + hint
         )
-    return f"your path_length_workspace is right for all {len(cases)} test paths."
+    return f"your path_length_workspace is right for all {len(cases)} test paths and substeps."
 
 
 def _planner_verdict(sc: Any) -> tuple[str, str]:
@@ -192,21 +269,53 @@ def _planner_verdict(sc: Any) -> tuple[str, str]:
     return min(lengths, key=lengths.__getitem__), why
 
 
+def _reference_tip_length(arm: Arm, path: NDArray, substeps: int = 1) -> float:
+    return _tip_length(arm, path, substeps)
+
+
+def _reference_joint_travel(path: NDArray) -> NDArray:
+    return _joint_travel(path)
+
+
+_PLANNER_HELPERS = {
+    "path_length_workspace": _reference_tip_length,
+    "path_length_joint": _reference_joint_travel,
+}
+
+
+def _open_room() -> Any:
+    """A set-up no obstacle separates, where the descent's smooth path is the shorter."""
+    return scenarios().PATH_3
+
+
+def _walled_in() -> Any:
+    """A set-up no planner solves: a post above the base splits the C-space in two."""
+    from ..geometry import Circle, Workspace
+
+    ws = Workspace(obstacles=(Circle((50.0, 30.0), 3.0),))
+    return scenarios().PATH_1.with_(workspace=ws, start=(20, 40), goal=(80, 40), goal_elbow="down")
+
+
 @check("better_planner")
-def check_better_planner(better_planner: Callable[[Any], Any]) -> str:
+def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = None) -> str:
     """Check ``better_planner(scenario) -> "descent" | "wavefront" | "neither"``.
 
     Run ``scenario.descend(cs)`` (gradient descent with the library's defaults) and
     ``wavefront_path(cs, scenario.start_q(), scenario.goal_q())`` (no wrap, corner cutting
     allowed) on ``cs = scenario.cspace()``; of those that reach the goal, the better is the
-    one whose tip travels less (the length of :func:`check_path_length_workspace`);
-    ``"neither"`` if none does.
-    Judged on ``scenarios.PATH_1`` and ``scenarios.LOCAL_MINIMUM``.
+    one whose tip travels less (:func:`check_path_length_workspace`'s length with
+    ``substeps=1``); ``"neither"`` if none does. Judged on ``scenarios`` (default
+    ``scenarios.PATH_1`` and ``scenarios.LOCAL_MINIMUM``, as the notebook says, and two
+    set-ups it does not show, so that no constant answer passes). Where the answer calls
+    ``path_length_workspace`` or ``path_length_joint``, the course's are lent in place of
+    the student's own.
 
     Parameters
     ----------
     better_planner : callable
         The student's function.
+    scenarios : sequence of Scenario, optional
+        An instructor's set-ups instead of the default four.
 
     Returns
     -------
@@ -215,24 +324,51 @@ def check_better_planner(better_planner: Callable[[Any], Any]) -> str:
     Examples
     --------
     >>> def better_planner(scenario):
-    ...     raise NotImplementedError()
+    ...     return "wavefront"
     >>> check_better_planner(better_planner).state
-    'todo'
+    'failed'
     """
     need_function(better_planner, "better_planner")
-    sc_mod = _scenarios()
-    names = ("PATH_1", "LOCAL_MINIMUM")
-    for name in names:
-        sc = getattr(sc_mod, name)
-        where = f"for scenarios.{name}"
-        value = call(better_planner, "better_planner", where, sc)
-        expected, why = _planner_verdict(sc)
-        if value == expected:
-            continue
-        if value not in ("descent", "wavefront", "neither"):
+    return with_note(
+        lambda: _better_planner(better_planner, scenarios),
+        lambda: helper_note(
+            better_planner,
+            {
+                "path_length_workspace": check_path_length_workspace.__wrapped__,
+                "path_length_joint": check_path_length_joint.__wrapped__,
+            },
+        ),
+    )
+
+
+def _better_planner(better_planner: Callable[[Any], Any], given: Any) -> str:
+    sc_mod = scenarios()
+    if given is None:
+        runs = [
+            ("scenarios.PATH_1", sc_mod.PATH_1),
+            ("scenarios.LOCAL_MINIMUM", sc_mod.LOCAL_MINIMUM),
+            ("a set-up the notebook does not show (PATH_3)", _open_room()),
+            ("a set-up the notebook does not show (a post splits the C-space)", _walled_in()),
+        ]
+    else:
+        names = {id(v): k for k, v in sc_mod.ALL.items()}
+        runs = [
+            (f"scenarios.{names[id(sc)]}" if id(sc) in names else f"the set-up {k + 1}", sc)
+            for k, sc in enumerate(given)
+        ]
+    for name, sc in runs:
+        where = f"for {name}"
+        value = run(better_planner, "better_planner", where, sc, helpers=_PLANNER_HELPERS)
+        if not isinstance(value, str) or value not in ("descent", "wavefront", "neither"):
             raise Fail(
-                f"your better_planner returned {show(value)} {where}; expected one of "
-                "'descent', 'wavefront', 'neither'." + returned_none(value)
+                f"your better_planner returned {show(value)} {where}; expected one of the "
+                "strings 'descent', 'wavefront', 'neither'." + returned_none(value)
             )
-        raise Fail(f"{where} your better_planner returned {value!r}; expected {expected!r}: {why}.")
-    return f"your better_planner picks the right planner for {' and '.join(names)}."
+        expected, why = _planner_verdict(sc)
+        if value != expected:
+            raise Fail(
+                f"{where} your better_planner returned {value!r}; expected {expected!r}: {why}."
+            )
+    return "your better_planner picks the right planner for " + (
+        f"all {len(runs)} set-ups." if len(runs) > 1 else "the set-up."
+    )

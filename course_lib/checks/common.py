@@ -1,0 +1,402 @@
+"""What several notebooks' checks share: forbidden library calls, the course's reference
+helpers in place of the student's own, slip matching, and small shared cases.
+
+Three mechanisms keep a grade honest:
+
+* :func:`run` calls the student's function through :func:`harness.call` while the library
+  entry points the exercise forbids (``Arm.forward``, ``collides``, ``build_cspace``, ...)
+  are replaced by spies; an answer that calls one is refused with a sentence saying the
+  exercise asks the student to write it. The check computes its own reference values
+  outside that window (or inside :func:`reference`, which the spies ignore).
+* :func:`run` also puts the course's reference for each earlier exercise's function
+  (``descent_step``, ``is_local_minimum``, ``path_length_workspace``, ...) in place of the
+  student's own during the call, so an exercise is graded on its own; :func:`helper_note`
+  then says whether the student's own helper is right.
+* :func:`matching_slip` names the slip that explains *every* answer the student gave, so
+  a hint is never a guess from one case.
+
+Examples
+--------
+>>> from course_lib.kinematics import Arm
+>>> def tip(arm, a, b):
+...     return arm.forward(a, b)[1]
+>>> try:
+...     run(tip, "tip", "for a test arm", Arm(1, 1), 0.0, 0.0, forbidden=FORWARD_INVERSE)
+... except Fail as exc:
+...     print(exc)
+your tip calls `Arm.forward` for a test arm; the exercise asks you to write that part yourself.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .harness import CheckResult, Fail, Todo, call, returned_none
+from .harness import as_number as _as_number
+from .harness import check as _harness_check
+
+
+def check(name: str) -> Callable[[Callable[..., str]], Callable[..., CheckResult]]:
+    """:func:`harness.check` that also passes an instructor's set-up to the body.
+
+    ``@check("find_trap")`` on ``body(answer, scenario=None, ...) -> pass message`` makes
+    ``check_find_trap(find_trap, scenario=...)`` with the harness's verdicts, hints and
+    strict behaviour; the undecorated body stays reachable as ``__wrapped__``.
+    """
+
+    def decorate(body: Callable[..., str]) -> Callable[..., CheckResult]:
+        @functools.wraps(body)
+        def checker(answer: Any, *args: Any, **kwargs: Any) -> CheckResult:
+            return _harness_check(name)(lambda a: body(a, *args, **kwargs))(answer)
+
+        return checker
+
+    return decorate
+
+
+# ---------------------------------------------------------------------------------------
+# Forbidden library calls
+# ---------------------------------------------------------------------------------------
+
+#: A forbidden entry point: ``(owner, attribute, how the message names it)``; the owner is
+#: a class or a module path (``"course_lib.cspace"``).
+Target = tuple[Any, str, str]
+
+_EXEMPT = [0]  # > 0 while a reference of the course runs: spies let it through
+
+
+def _module(path: str) -> Any:
+    __import__(path)
+    return sys.modules[path]
+
+
+def _targets(names: Sequence[str]) -> tuple[Target, ...]:
+    """``"Arm.forward"``, ``"course_lib.cspace:collides"`` or a notebook's function name
+    ``"wave_by_hand"`` (owner None) -> owner, attribute, label."""
+    from ..geometry import Circle, Rectangle, Workspace
+    from ..kinematics import Arm
+    from ..scenarios import Scenario
+
+    classes = {
+        "Arm": Arm,
+        "Circle": Circle,
+        "Rectangle": Rectangle,
+        "Workspace": Workspace,
+        "Scenario": Scenario,
+    }
+    out = []
+    for name in names:
+        if "." not in name and ":" not in name:  # a function of the student's notebook
+            out.append((None, name, name))
+        elif ":" in name:
+            path, attr = name.split(":")
+            out.append((path, attr, attr))
+        else:
+            cls, attr = name.split(".")
+            out.append((classes[cls], attr, name))
+    return tuple(out)
+
+
+FORWARD_INVERSE = ("Arm.forward", "Arm.inverse")
+COLLISION_TESTS = (
+    "course_lib.cspace:collides",
+    "Circle.segment_hits",
+    "course_lib.geometry:segment_point_distance",
+    "course_lib.cspace:build_cspace",
+)
+DESCENT = ("course_lib.descent:gradient_descent", "Scenario.descend")
+WAVE = (
+    "course_lib.wavefront:wavefront",
+    "course_lib.wavefront:wavefront_path",
+    "course_lib.wavefront:wave_labels",
+    "course_lib.wavefront:wave_path",
+)
+
+
+@contextmanager
+def forbidding(names: Sequence[str], globals_: dict | None) -> Iterator[list[str]]:
+    """Replace the named entry points by spies; yield the list of those called.
+
+    Module functions are replaced wherever ``course_lib`` (or the student's namespace
+    ``globals_``) holds them, so ``from course_lib.cspace import collides`` is caught too.
+    A spy records the call and then does the real work, so a student's ``try``/``except``
+    cannot hide it. Everything is restored on exit.
+    """
+    used: list[str] = []
+    undo: list[tuple[Any, str, Any, bool]] = []  # (namespace, name, old value, is a dict)
+
+    def spy(original: Callable[..., Any], label: str) -> Callable[..., Any]:
+        @functools.wraps(original)
+        def spying(*args: Any, **kwargs: Any) -> Any:
+            if not _EXEMPT[0] and label not in used:
+                used.append(label)
+            return original(*args, **kwargs)
+
+        return spying
+
+    try:
+        for owner, attr, label in _targets(names):
+            if owner is None:
+                if globals_ is not None and callable(globals_.get(attr)):
+                    undo.append((globals_, attr, globals_[attr], True))
+                    globals_[attr] = spy(globals_[attr], label)
+            elif isinstance(owner, str):
+                try:
+                    module = _module(owner)
+                except ImportError:  # pragma: no cover - an optional module
+                    continue
+                original = getattr(module, attr, None)
+                if original is None:
+                    continue
+                fake = spy(original, label)
+                homes = [
+                    vars(m) for n, m in list(sys.modules.items()) if n.startswith("course_lib")
+                ]
+                if globals_ is not None:
+                    homes.append(globals_)
+                for home in homes:
+                    for key, value in list(home.items()):
+                        if value is original:
+                            undo.append((home, key, value, True))
+                            home[key] = fake
+            else:
+                original = vars(owner)[attr]
+                undo.append((owner, attr, original, False))
+                setattr(owner, attr, spy(original, label))
+        yield used
+    finally:
+        for home, key, value, is_dict in reversed(undo):
+            if is_dict:
+                home[key] = value
+            else:
+                setattr(home, key, value)
+
+
+def reference(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Wrap a course reference so that the forbidden-call spies ignore what it calls."""
+
+    @functools.wraps(fn)
+    def exempt(*args: Any, **kwargs: Any) -> Any:
+        _EXEMPT[0] += 1
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            _EXEMPT[0] -= 1
+
+    exempt.course_reference = True  # type: ignore[attr-defined]
+    return exempt
+
+
+# ---------------------------------------------------------------------------------------
+# The course's helpers in place of the student's
+# ---------------------------------------------------------------------------------------
+
+
+def _globals(fn: Any) -> dict | None:
+    while isinstance(fn, functools.partial):
+        fn = fn.func
+    g = getattr(fn, "__globals__", None)
+    return g if isinstance(g, dict) else None
+
+
+@contextmanager
+def substituted(globals_: dict | None, helpers: Mapping[str, Callable[..., Any]]) -> Iterator[None]:
+    """Put ``helpers`` (name -> the course's reference) in ``globals_``; restore on exit."""
+    missing = object()
+    saved: dict[str, Any] = {}
+    try:
+        if globals_ is not None:
+            for name, ref in helpers.items():
+                saved[name] = globals_.get(name, missing)
+                globals_[name] = ref
+        yield
+    finally:
+        if globals_ is not None:
+            for name, old in saved.items():
+                if old is missing:
+                    globals_.pop(name, None)
+                else:
+                    globals_[name] = old
+
+
+def run(
+    fn: Callable[..., Any],
+    fname: str,
+    where: str,
+    *args: Any,
+    forbidden: Sequence[str] = (),
+    helpers: Mapping[str, Callable[..., Any]] | None = None,
+) -> Any:
+    """:func:`harness.call` with ``forbidden`` entry points spied on and ``helpers`` lent.
+
+    Raises
+    ------
+    Fail
+        When the student's code called a forbidden entry point (before any other verdict,
+        whatever the call returned or raised), or as :func:`harness.call` does.
+    """
+    g = _globals(fn)
+    lent = {name: reference(ref) for name, ref in (helpers or {}).items()}
+    outcome: BaseException | None = None
+    value = None
+    with forbidding(forbidden, g) as used, substituted(g, lent):
+        try:
+            value = call(fn, fname, where, *args)
+        except (Fail, Todo) as exc:
+            outcome = exc
+    if used:
+        names = " and ".join(f"`{u}`" for u in used)
+        raise Fail(
+            f"your {fname} calls {names} {where}; the exercise asks you to write that part "
+            "yourself."
+        )
+    if outcome is not None:
+        raise outcome
+    return value
+
+
+def as_number(value: Any, fname: str, where: str, what: str = "a number") -> float:
+    """:func:`harness.as_number`, and ``None`` asks whether ``return`` was forgotten."""
+    if value is None:
+        raise Fail(f"your {fname} returned None {where}; expected {what}." + returned_none(None))
+    return _as_number(value, fname, where, what)
+
+
+def _names_used(fn: Any) -> set[str]:
+    while isinstance(fn, functools.partial):
+        fn = fn.func
+    code = getattr(fn, "__code__", None)
+    names: set[str] = set()
+    todo = [code] if code is not None else []
+    while todo:
+        c = todo.pop()
+        names.update(c.co_names)
+        todo.extend(k for k in c.co_consts if hasattr(k, "co_names"))
+    return names
+
+
+def helper_note(fn: Callable[..., Any], checks: Mapping[str, Callable[[Any], str]]) -> str:
+    """A sentence on the student's own helpers that ``fn`` uses: the course's were lent.
+
+    ``checks`` maps a helper's name to its undecorated check body; an empty string when
+    ``fn`` uses none of them or the student's own are right.
+    """
+    g = _globals(fn) or {}
+    used = sorted(name for name in checks if name in _names_used(fn))
+    if not used:
+        return ""
+    wrong = []
+    for name in used:
+        own = g.get(name)
+        if own is None or getattr(own, "course_reference", False):
+            wrong.append(f"your {name} is not defined yet")
+            continue
+        try:
+            checks[name](own)
+        except Todo:
+            wrong.append(f"your {name} is not written yet")
+        except Fail:
+            wrong.append(f"your own {name} is not right yet (see its check)")
+        except Exception:  # pragma: no cover - a bug in a helper check: say nothing
+            pass
+    lent = " and ".join(used)
+    text = (
+        f" (Graded with the course's {lent} in place of yours, so this exercise counts on its own"
+    )
+    return text + ("; but " + "; ".join(wrong) + ".)" if wrong else ".)")
+
+
+def with_note(body: Callable[[], str], note: Callable[[], str]) -> str:
+    """Run ``body``; add ``note()`` to its pass message or to its Fail."""
+    try:
+        text = body()
+    except Fail as exc:
+        raise Fail(str(exc) + note()) from None
+    return text + note()
+
+
+# ---------------------------------------------------------------------------------------
+# Hints that explain every answer
+# ---------------------------------------------------------------------------------------
+
+
+def matching_slip(
+    answers: Sequence[tuple[Any, Any]],
+    slips: Sequence[tuple[Callable[[Any], Any], str]],
+    same: Callable[[Any, Any], bool] = lambda a, b: bool(a == b),
+) -> str:
+    """The hint of the first slip whose predictions equal all the student's answers.
+
+    ``answers`` holds ``(case, the student's answer)`` pairs; ``slips`` pairs a function
+    ``case -> the answer that slip gives`` with its hint. ``""`` when none explains them all.
+    """
+    for predict, hint in slips:
+        try:
+            with np.errstate(all="ignore"):
+                fits = all(same(got, predict(case)) for case, got in answers)
+            if fits:
+                return " " + hint
+        except Exception:  # a slip that cannot even be evaluated there explains nothing
+            continue
+    return ""
+
+
+def collect(
+    fn: Callable[..., Any],
+    fname: str,
+    cases: Sequence[Any],
+    where: Callable[[Any], str],
+    args: Callable[[Any], tuple],
+    convert: Callable[[Any, str], Any],
+    **run_kwargs: Any,
+) -> list[tuple[Any, Any]]:
+    """Run every case; stop at the first one that raises (its Fail propagates)."""
+    out = []
+    for case in cases:
+        w = where(case)
+        out.append((case, convert(run(fn, fname, w, *args(case), **run_kwargs), w)))
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# Small shared cases
+# ---------------------------------------------------------------------------------------
+
+#: The eight Moore moves ``(di, dj)``.
+MOORE: tuple[tuple[int, int], ...] = tuple(
+    (di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)
+)
+
+
+def line(
+    start: tuple[float, float], direction: tuple[float, float], steps: int, step: float
+) -> NDArray:
+    """``steps + 1`` points from ``start``, ``step`` apart along ``direction``."""
+    d = np.asarray(direction, dtype=float)
+    d = d / np.hypot(*d)
+    return np.asarray(start, dtype=float) + step * np.arange(steps + 1)[:, None] * d
+
+
+def scenarios() -> Any:
+    """The scenarios module (imported late: it builds C-spaces on use)."""
+    from .. import scenarios as module
+
+    return module
+
+
+def wave_labels(
+    occupied: NDArray, goal: tuple[int, ...], *, wrap: bool = False, corner_cutting: bool = True
+) -> NDArray:
+    """The library's grid-level wave (:func:`course_lib.wavefront.wave_labels`)."""
+    from ..wavefront import wave_labels as library_wave
+
+    return library_wave(
+        np.asarray(occupied, dtype=bool), tuple(goal), wrap=wrap, corner_cutting=corner_cutting
+    )
