@@ -499,3 +499,20 @@ def test_better_planner_hidden_set_ups_have_the_verdicts_they_are_there_for():
     assert nb07._planner_verdict(nb07._open_room())[0] == "descent"
     assert nb07._planner_verdict(nb07._walled_in())[0] == "neither"
     assert nb07._planner_verdict(scenarios.LOCAL_MINIMUM)[0] == "wavefront"
+
+
+FD_FORCE = """
+def repulsive_force(q, qk, eta, rho0):
+    h = 1e-6 * max(float(np.linalg.norm(q - qk)), 1e-3)
+    e = np.eye(2) * h
+    u = repulsive_potential  # the student's own, by name
+    return -np.array([(u(q + d, qk, eta, rho0) - u(q - d, qk, eta, rho0)) / (2 * h) for d in e])
+"""
+
+
+def test_a_finite_difference_force_is_graded_with_the_course_potential():
+    ns = {"np": np, "repulsive_potential": stub}
+    exec(FD_FORCE, ns)
+    r = checks.check_repulsive_force(ns["repulsive_force"])
+    assert r.passed and "your repulsive_potential is not written yet" in r.message, str(r)
+    assert ns["repulsive_potential"] is stub

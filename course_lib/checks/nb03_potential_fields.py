@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .common import as_number, check
+from .common import as_number, check, helper_note, run, with_note
 from .harness import (
     TWO_PI,
     Fail,
@@ -188,7 +188,9 @@ def check_repulsive_force(repulsive_force: Callable[..., Any]) -> str:
     Parameters
     ----------
     repulsive_force : callable
-        The student's function; ``q``, ``qk`` are arrays of shape (2,).
+        The student's function; ``q``, ``qk`` are arrays of shape (2,). Where it calls
+        ``repulsive_potential`` (a finite-difference answer), the course's is lent in place
+        of the student's own.
 
     Returns
     -------
@@ -207,12 +209,34 @@ def check_repulsive_force(repulsive_force: Callable[..., Any]) -> str:
     ('failed', True)
     """
     need_function(repulsive_force, "repulsive_force")
+    return with_note(
+        lambda: _repulsive_force(repulsive_force),
+        lambda: helper_note(
+            repulsive_force, {"repulsive_potential": check_repulsive_potential.__wrapped__}
+        ),
+    )
+
+
+def _reference_potential(q: NDArray, qk: NDArray, eta: float, rho0: float) -> float:
+    return _u_rep(np.asarray(q, dtype=float), np.asarray(qk, dtype=float), eta, rho0)
+
+
+def _repulsive_force(repulsive_force: Callable[..., Any]) -> str:
     cases = _repulsive_cases()
     for q, qk, eta, rho0 in cases:
         d = q - qk
         rho = float(np.hypot(*d))
         where = _repulsive_where(q, qk, rho, eta, rho0)
-        value = call(repulsive_force, "repulsive_force", where, q.copy(), qk.copy(), eta, rho0)
+        value = run(
+            repulsive_force,
+            "repulsive_force",
+            where,
+            q.copy(),
+            qk.copy(),
+            eta,
+            rho0,
+            helpers={"repulsive_potential": _reference_potential},
+        )
         got = as_point(value, "repulsive_force", where, "a force vector of shape (2,)")
         expected = _f_rep(q, qk, eta, rho0)
         numeric = _minus_numeric_gradient(

@@ -57,7 +57,7 @@ _STEP_SLIPS: list[tuple[Callable[[Any], Any], str]] = [
     (
         lambda c: c[1] + c[3] * c[2] / np.linalg.norm(c[2]),
         "You divided by the length of the whole force array; each configuration's force "
-        "needs its own length (np.linalg.norm(force, axis=-1, keepdims=True)).",
+        "needs its own length, one per row.",
     ),
     (
         lambda c: c[1] + c[3] * c[2],
