@@ -211,7 +211,37 @@ def _local_minimum_cases() -> list[tuple[str, NDArray, float, int, float]]:
         ("that goes straight for 20 steps, then back and forth for 6", jiggle5, tiny, 5, m),
         ("whose last 10 steps move 0.4 net", creep, s, w, m),
         ("whose last 10 steps move 0.4 net", creep, s, w, 0.5),
-    ]
+    ] + _random_walks()
+
+
+def _random_walks() -> list[tuple[str, NDArray, float, int, float]]:
+    """Seeded walks of steps of length ``step`` turning at random, with drawn ``window`` and
+    ``min_progress`` (none within 1e-3 of its threshold), so no answer is tuned to the paths."""
+    rng = np.random.default_rng(402)
+    out: list[tuple[str, NDArray, float, int, float]] = []
+    while len(out) < 6:
+        step = round(float(rng.uniform(0.01, 0.1)), 3)
+        window = int(rng.integers(3, 16))
+        progress = round(float(rng.uniform(0.1, 0.6)), 2)
+        turns = np.cumsum(
+            rng.normal(scale=float(rng.uniform(0.2, 2.5)), size=int(rng.integers(5, 30)))
+        )
+        path = np.concatenate(
+            [[[1.0, 1.0]], 1.0 + step * np.cumsum(np.stack([np.cos(turns), np.sin(turns)], -1), 0)]
+        )
+        _, net = _is_local_minimum(path, step, window, progress)
+        if net is not None and abs(net - progress * window * step) < 1e-3:
+            continue
+        out.append(
+            (
+                f"of {len(path) - 1} steps of length step turning at random",
+                path,
+                step,
+                window,
+                progress,
+            )
+        )
+    return out
 
 
 def _is_local_minimum(
