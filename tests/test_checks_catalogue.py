@@ -278,6 +278,19 @@ def coarse_cspace_link2(arm, workspace, resolution_deg):
     return _grid(arm, workspace, resolution_deg, arm_collides_link2)
 
 
+def coarse_cspace_degrees(arm, workspace, resolution_deg):  # i * d in degrees, not radians
+    n = round(360 / resolution_deg)
+    return np.array(
+        [
+            [
+                MODELS["arm_collides"](arm, workspace, i * resolution_deg, j * resolution_deg)
+                for j in range(n)
+            ]
+            for i in range(n)
+        ]
+    )
+
+
 def coarse_cspace_library(arm, workspace, resolution_deg):
     return build_cspace(arm, workspace, resolution_deg).occupied
 
@@ -832,6 +845,7 @@ WRONG: dict[str, list[tuple[object, str]]] = {
         (coarse_cspace_transposed, "transposed"),
         (coarse_cspace_endpoint, "360 deg is the same"),
         (coarse_cspace_link2, "link 1"),
+        (coarse_cspace_degrees, "from degrees to radians"),
         (coarse_cspace_library, "calls `build_cspace`"),
         (coarse_cspace_vectorised_library, "calls `collides`"),
         (coarse_cspace_no_return, "forget `return`"),

@@ -321,8 +321,14 @@ def _coarse_cspace(coarse_cspace: Callable[..., Any], arm: Arm, ws: Workspace) -
         marked = "occupied" if got[i, j] else "free"
         truth = _collision_reason(arm, ws, a, b)
         hint = ""
+        degrees = np.arange(n) * res  # the angles in degrees, used as if they were radians
         if np.array_equal(got, expected.T):
             hint = " Your grid is transposed: occupied[i, j] must be (alphas[i], betas[j])."
+        elif np.array_equal(got, collides(arm, ws, degrees[:, None], degrees[None, :])):
+            hint = (
+                " Your grid is what the arm does at i * resolution_deg radians: convert the "
+                "angles from degrees to radians before testing them."
+            )
         raise Fail(
             f"{where}, cell [{i}, {j}], i.e. alpha = {i * res:g}°, beta = {j * res:g}°, is "
             f"{marked} in your grid, but {truth} ({len(wrong)} of {n * n} cells differ)." + hint
