@@ -157,17 +157,19 @@ def test_checks_are_deterministic_and_render_as_text_and_html():
 
 
 def test_default_mode_never_raises_and_strict_mode_raises_unless_passed(monkeypatch):
-    monkeypatch.delenv(checks.STRICT_ENV, raising=False)
+    monkeypatch.setattr(checks.harness, "_STRICT_REASON", None)
     plus = wrong("forward", "forward_plus")
     assert checks.check_forward(stub).state == "todo"
     assert checks.check_forward(plus).state == "failed"
-    monkeypatch.setenv(checks.STRICT_ENV, "1")
+    monkeypatch.setattr(checks.harness, "_STRICT_REASON", "nbgrader autograde")
     with pytest.raises(CheckFailed, match="(?i)not attempted yet"):
         checks.check_forward(stub)
     with pytest.raises(CheckFailed, match="alpha - beta"):
         checks.check_forward(plus)
     with pytest.raises(CheckFailed, match="only eta changed"):  # a variant's check is strict too
         checks.check_find_trap(lambda: scenarios.LOCAL_MINIMUM.with_(eta=0.02))
+    with pytest.raises(CheckFailed, match="is not right yet"):  # a lent helper's note, strict
+        checks.check_descend(make_descend_with(wrong("descent_step", "descent_step_raw")))
     assert checks.check_forward(MODELS["forward"]).passed
 
 
@@ -236,6 +238,25 @@ def test_arm_collides_may_use_segment_collides_but_segment_hits_circle_may_not()
 # --------------------------------------------------------------------------------------
 # common: each exercise graded on its own (the course's helpers lent)
 # --------------------------------------------------------------------------------------
+
+
+def make_descend_with(own_step):
+    """The model descend whose own descent_step is ``own_step`` and which is otherwise right."""
+    descend, _ = _descend_in({"descent_step": own_step, "is_local_minimum": stub})
+    return _Failing(descend)
+
+
+class _Failing:
+    """Wrap a passing descend so that it also fails: the note must survive into strict mode."""
+
+    def __init__(self, descend):
+        self.descend = descend
+        self.__globals__ = descend.__globals__
+        self.__code__ = descend.__code__
+
+    def __call__(self, field, start, step, max_iters):
+        status, path = self.descend(field, start, step, max_iters)
+        return ("max_iterations" if status != "max_iterations" else "reached"), path
 
 
 def _descend_in(namespace: dict):

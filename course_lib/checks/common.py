@@ -38,28 +38,28 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .harness import CheckResult, Fail, Todo, call, returned_none
+from .harness import Fail, Todo, call, check, returned_none
 from .harness import as_number as _as_number
-from .harness import check as _harness_check
 
-
-def check(name: str) -> Callable[[Callable[..., str]], Callable[..., CheckResult]]:
-    """:func:`harness.check` that also passes an instructor's set-up to the body.
-
-    ``@check("find_trap")`` on ``body(answer, scenario=None, ...) -> pass message`` makes
-    ``check_find_trap(find_trap, scenario=...)`` with the harness's verdicts, hints and
-    strict behaviour; the undecorated body stays reachable as ``__wrapped__``.
-    """
-
-    def decorate(body: Callable[..., str]) -> Callable[..., CheckResult]:
-        @functools.wraps(body)
-        def checker(answer: Any, *args: Any, **kwargs: Any) -> CheckResult:
-            return _harness_check(name)(lambda a: body(a, *args, **kwargs))(answer)
-
-        return checker
-
-    return decorate
-
+__all__ = [
+    "check",
+    "run",
+    "forbidding",
+    "reference",
+    "helper_note",
+    "with_note",
+    "matching_slip",
+    "collect",
+    "as_number",
+    "line",
+    "scenarios",
+    "wave_labels",
+    "MOORE",
+    "FORWARD_INVERSE",
+    "COLLISION_TESTS",
+    "DESCENT",
+    "WAVE",
+]
 
 # ---------------------------------------------------------------------------------------
 # Forbidden library calls
@@ -206,26 +206,6 @@ def _globals(fn: Any) -> dict | None:
     return g if isinstance(g, dict) else None
 
 
-@contextmanager
-def substituted(globals_: dict | None, helpers: Mapping[str, Callable[..., Any]]) -> Iterator[None]:
-    """Put ``helpers`` (name -> the course's reference) in ``globals_``; restore on exit."""
-    missing = object()
-    saved: dict[str, Any] = {}
-    try:
-        if globals_ is not None:
-            for name, ref in helpers.items():
-                saved[name] = globals_.get(name, missing)
-                globals_[name] = ref
-        yield
-    finally:
-        if globals_ is not None:
-            for name, old in saved.items():
-                if old is missing:
-                    globals_.pop(name, None)
-                else:
-                    globals_[name] = old
-
-
 def run(
     fn: Callable[..., Any],
     fname: str,
@@ -236,19 +216,24 @@ def run(
 ) -> Any:
     """:func:`harness.call` with ``forbidden`` entry points spied on and ``helpers`` lent.
 
+    The helpers go through ``call(..., helpers=...)``, each wrapped by :func:`reference` so
+    that what the course's helper calls is never counted against the student. The spies
+    here, unlike ``call(..., forbidden=...)``, record a call without raising (a bare
+    ``except`` cannot hide it) and replace the entry point wherever ``course_lib`` holds it
+    (``course_lib.collides``, ``scenarios.gradient_descent``), so every spelling is caught.
+
     Raises
     ------
     Fail
         When the student's code called a forbidden entry point (before any other verdict,
         whatever the call returned or raised), or as :func:`harness.call` does.
     """
-    g = _globals(fn)
     lent = {name: reference(ref) for name, ref in (helpers or {}).items()}
     outcome: BaseException | None = None
     value = None
-    with forbidding(forbidden, g) as used, substituted(g, lent):
+    with forbidding(forbidden, _globals(fn)) as used:
         try:
-            value = call(fn, fname, where, *args)
+            value = call(fn, fname, where, *args, helpers=lent)
         except (Fail, Todo) as exc:
             outcome = exc
     if used:
