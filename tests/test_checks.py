@@ -469,6 +469,14 @@ def test_descend_cases_cover_every_status_and_the_collision_near_the_goal():
     )
 
 
+def test_descend_reference_is_the_library_descent_on_the_check_fields():
+    for _, field, start, step, n in nb04._descend_fields():
+        ref = nb04._reference_descend(field, start, step, n)
+        lib = gradient_descent(field, start, step, n, window=10, min_progress=0.3)
+        assert ref.status == lib.status and ref.iterations == lib.iterations
+        assert np.allclose(ref.path, lib.path, rtol=0, atol=1e-12)
+
+
 def test_local_minimum_cases_have_both_verdicts_and_no_threshold_ties():
     verdicts = set()
     for _, path, step, window, progress in nb04._local_minimum_cases():

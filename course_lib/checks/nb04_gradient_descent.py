@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..cspace import CSpace
-from ..descent import gradient_descent
 from ..potential import PotentialField
 from .common import DESCENT, check, collect, helper_note, matching_slip, run, with_note
 from .harness import (
@@ -158,9 +158,8 @@ def check_descent_step(descent_step: Callable[..., Any]) -> str:
 
 
 #: The stop rule of the descent exercises (notebook 04): "local_minimum" when the net
-#: displacement over the last WINDOW steps is below MIN_PROGRESS * WINDOW * step. The
-#: checks compare with ``gradient_descent(..., window=WINDOW, min_progress=MIN_PROGRESS)``,
-#: whatever the library's defaults.
+#: displacement over the last WINDOW steps is below MIN_PROGRESS * WINDOW * step, whatever
+#: the library's defaults.
 WINDOW = 10
 MIN_PROGRESS = 0.3
 
@@ -439,19 +438,57 @@ def _reference_minimum(
 _DESCEND_HELPERS = {"descent_step": _reference_step, "is_local_minimum": _reference_minimum}
 
 
+@dataclass(frozen=True)
+class _Run:
+    status: str
+    path: NDArray
+    iterations: int
+
+
+def _reference_descend(
+    field: PotentialField, start: tuple[float, float], step: float, max_iters: int
+) -> _Run:
+    """The exercise's loop, rule by rule as its text states them (the collision test at the
+    new configuration, ``field.cspace.is_free``), so that the check does not follow the
+    library's own, finer rules (:func:`gradient_descent` also tests the cells a step
+    crosses)."""
+    q = np.array(start, dtype=float)
+    path = [q]
+    goal = np.asarray(field.goal, dtype=float)
+
+    def done(status: str) -> _Run:
+        return _Run(status, np.array(path), len(path) - 1)
+
+    if np.hypot(*(q - goal)) <= step:
+        return done("reached")
+    for _ in range(max_iters):
+        force = np.asarray(field.force(q), dtype=float)
+        if not np.any(force):
+            return done("local_minimum")
+        q = _unit_step(q, force, step)
+        path.append(q)
+        if not bool(field.cspace.is_free(q)):
+            return done("collision")
+        if np.hypot(*(q - goal)) <= step:
+            return done("reached")
+        if _is_local_minimum(np.array(path), step, WINDOW, MIN_PROGRESS)[0]:
+            return done("local_minimum")
+    return done("max_iterations")
+
+
 @check("descend")
 def check_descend(descend: Callable[..., Any]) -> str:
     """Check ``descend(field, start, step, max_iters) -> (status, path)``.
 
-    The whole descent loop with the stop rules of :func:`gradient_descent` (checked before
+    The whole descent loop with the stop rules of the exercise (checked before
     the first step: ``"reached"`` within ``step`` of the goal; after every step, in order:
     ``"collision"`` (``not field.cspace.is_free(q)``), ``"reached"``, ``"local_minimum"``
     (``is_local_minimum(path, step, WINDOW, MIN_PROGRESS)``, i.e. 10 steps and 0.3); after
     ``max_iters`` steps ``"max_iterations"``; also ``"local_minimum"``, without stepping,
-    where the force is exactly zero). Compared with
-    ``gradient_descent(..., window=WINDOW, min_progress=MIN_PROGRESS)`` on small synthetic
-    fields: the status must match and the path (start first, one point per step) agree
-    within 1e-6.
+    where the force is exactly zero). Compared with the exercise's rules on small synthetic
+    fields (on which they agree with ``gradient_descent(..., window=WINDOW,
+    min_progress=MIN_PROGRESS)``, which the answer may not call): the status must match and
+    the path (start first, one point per step) agree within 1e-6.
 
     Parameters
     ----------
@@ -464,6 +501,7 @@ def check_descend(descend: Callable[..., Any]) -> str:
 
     Examples
     --------
+    >>> from course_lib.descent import gradient_descent
     >>> def descend(field, start, step, max_iters):
     ...     r = gradient_descent(field, start, step, max_iters, window=10, min_progress=0.3)
     ...     return r.status, r.path
@@ -505,9 +543,7 @@ def _descend(descend: Callable[..., Any]) -> str:
                 + returned_none(value)
             )
         status, path = value
-        ref = gradient_descent(
-            field, start, step, max_iters, window=WINDOW, min_progress=MIN_PROGRESS
-        )
+        ref = _reference_descend(field, start, step, max_iters)
         if not isinstance(status, str):
             raise Fail(
                 f"the status your descend returned {where} is {show(status)}; expected a "
@@ -557,4 +593,7 @@ def _descend(descend: Callable[..., Any]) -> str:
                 f"{vec(ref.path[k])}"
                 + (" (the start)." if k == 0 else ", one step of length step along the force.")
             )
-    return f"your descend matches gradient_descent (status and path) in all {len(cases)} runs."
+    return (
+        f"your descend stops as the exercise's rules say, with the right path, in all "
+        f"{len(cases)} runs."
+    )
