@@ -1054,7 +1054,10 @@ def test_every_think_question_has_a_model_answer_that_the_release_removes(notebo
         answer = nb.cells[k + 1]
         meta = answer.metadata.get("nbgrader", {})
         assert answer.cell_type == "markdown"
-        assert meta.get("solution") is True and meta.get("grade") is False
+        # nbgrader 0.9.6 refuses a Markdown solution cell that is not a grade cell, so the
+        # model answer is a manually graded answer worth no points: it changes no total
+        assert meta.get("solution") is True and meta.get("grade") is True
+        assert meta.get("points") == 0
         assert "### BEGIN SOLUTION" in answer.source and "### END SOLUTION" in answer.source
         body = answer.source.split("### BEGIN SOLUTION")[1].split("### END SOLUTION")[0]
         assert len(body.split()) > 40  # an answer, not a placeholder
