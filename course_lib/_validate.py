@@ -359,22 +359,34 @@ def configurations(name: str, value: Any) -> NDArray[np.float64]:
     return _shaped(name, value, rule, lambda shape: shape[-1:] == (2,))
 
 
-def path(name: str, value: Any) -> NDArray[np.float64]:
-    """``value`` as a fresh finite float array of shape ``(M, 2)`` with ``M >= 1``.
+def path(name: str, value: Any, *, joints: int | None = 2) -> NDArray[np.float64]:
+    """``value`` as a fresh finite float array of shape ``(M, joints)`` with ``M >= 1``.
+
+    ``joints=None`` takes a path of any number of joints, ``(M, k)`` with ``k >= 1`` (the
+    three-link arm's paths, for instance).
 
     Examples
     --------
     >>> path("path", [[0, 0], [0.1, 0]]).shape
     (2, 2)
+    >>> path("path", np.zeros((4, 3)), joints=None).shape
+    (4, 3)
     >>> path("path", np.zeros((0, 2)))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     ValueError: path must be a path of finite configurations, shape (M, 2) with M >= 1, got ...
     """
-    rule = "a path of finite configurations, shape (M, 2) with M >= 1"
-    return _shaped(
-        name, value, rule, lambda shape: len(shape) == 2 and shape[1] == 2 and shape[0] >= 1
-    )
+    k = "k" if joints is None else str(joints)
+    rule = f"a path of finite configurations, shape (M, {k}) with M >= 1"
+
+    def fits(shape: tuple[int, ...]) -> bool:
+        return (
+            len(shape) == 2
+            and shape[0] >= 1
+            and (shape[1] >= 1 if joints is None else shape[1] == joints)
+        )
+
+    return _shaped(name, value, rule, fits)
 
 
 def readonly(array: Any) -> NDArray[Any]:

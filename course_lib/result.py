@@ -25,15 +25,16 @@ class PlanResult:
         Why it stopped: ``"reached"``, ``"local_minimum"``, ``"collision"``,
         ``"max_iterations"`` (gradient descent) or ``"reached"``, ``"unreachable"``
         (wave-front).
-    path : ndarray, shape (M, 2)
-        Configurations visited, radians, start first (``M >= 1``); a read-only copy.
+    path : ndarray, shape (M, k)
+        Configurations visited, radians, start first (``M >= 1``; ``k = 2`` joints for the
+        two-link arm, 3 for the three-link arm of notebook 08); a read-only copy.
     iterations : int
         Steps taken, ``>= 0``.
 
     Raises
     ------
     TypeError, ValueError
-        For an unknown status, a path that is not finite ``(M, 2)`` with ``M >= 1``, a
+        For an unknown status, a path that is not a finite ``(M, k)`` array with ``M >= 1``, a
         negative or non-integer ``iterations``.
 
     Examples
@@ -49,7 +50,7 @@ class PlanResult:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "status", choice("status", self.status, PLAN_STATUSES))
-        object.__setattr__(self, "path", readonly(path("path", self.path)))
+        object.__setattr__(self, "path", readonly(path("path", self.path, joints=None)))
         object.__setattr__(self, "iterations", integer("iterations", self.iterations, low=0))
 
     @property
