@@ -636,11 +636,24 @@ def test_continuous_sliders_follow_a_drag():
                 assert c.continuous_update, (build.__name__, name)
 
 
-def test_field_surface_is_the_field_over_its_cut():
+@pytest.mark.parametrize(
+    "change", [{"eta": 1.5}, {"zeta": 0.4}, {"zeta": 0.0}, {"eta": 0.0}, {"rho0_deg": 0.7}]
+)
+def test_field_surface_is_the_field_over_its_cut(change):
     w = widgets.field_explorer()
-    _set(w, eta=w.value("eta") * 1.5)
-    task = SC.with_(eta=w.value("eta"))
+    _set(w, **{k: w.value(k) * f for k, f in change.items()})
+    _set(w, aggregate="sum")
+    task = SC.with_(
+        zeta=w.value("zeta"),
+        eta=w.value("eta"),
+        rho0=np.radians(w.value("rho0_deg")),
+        aggregate="sum",
+    )
     u, _ = task.field(w.cs).grid()
+    mine = w.potential(task)
+    np.testing.assert_array_equal(np.isinf(mine), np.isinf(u))
+    scale = np.abs(u[np.isfinite(u)]).max()  # "sum" is an FFT convolution: noise ~1e-12 of it
+    np.testing.assert_allclose(mine, u, rtol=1e-9, atol=1e-11 * scale)
     finite = np.isfinite(u)
     top = np.percentile(u[finite], 90)
     rel = np.where(finite, np.minimum(u, top), top) / top

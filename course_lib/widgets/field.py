@@ -24,7 +24,7 @@ __all__ = ["field_explorer"]
 LEVELS = np.linspace(0.0, 1.0, 13)[1:]
 
 #: Samples per side drawn: the surface and the contours (fast to draw, and enough to see).
-SURFACE_SAMPLES, CONTOUR_SAMPLES = 30, 60
+SURFACE_SAMPLES, CONTOUR_SAMPLES = 25, 60
 
 
 def _gain_slider(name: str, value: float, *, fmt: str = ".3g") -> object:
@@ -73,6 +73,7 @@ class _FieldExplorer(Explorer):
         self.ax_c.set(xlabel=P.ALPHA_LABEL, ylabel=P.BETA_LABEL)
         self.ax_c.set(xticks=[0, 90, 180, 270, 360], yticks=[0, 90, 180, 270, 360])
         self.contours: list[Artist] = []
+        self._units: dict[tuple, tuple] = {}
         (self.goal_marker,) = self.ax_c.plot(
             [], [], "*", color=P.GOAL_COLOR, markeredgecolor="w", markersize=14, zorder=5
         )
@@ -102,6 +103,25 @@ class _FieldExplorer(Explorer):
         self.layer(self.surface)
         self.update()
 
+    def potential(self, task: scenarios.Scenario) -> np.ndarray:
+        """``task.field(cs).grid()[0]``, from two cached unit grids: the potential is
+        linear in the gains, ``zeta * U(1, 0) + eta * U(0, 1)`` (occupied cells ``inf``),
+        so a new ``zeta`` or ``eta`` costs one multiply-add instead of a new field."""
+        key = (task.rho0, task.aggregate)
+        units = self._units.get(key)
+        if units is None:
+            att = task.with_(zeta=1.0, eta=0.0).field(self.cs).grid()[0]
+            rep = task.with_(zeta=0.0, eta=1.0).field(self.cs).grid()[0]
+            blocked = ~(np.isfinite(att) & np.isfinite(rep))
+            units = (np.where(blocked, 0.0, att), np.where(blocked, 0.0, rep), blocked)
+            if len(self._units) > 8:
+                self._units.clear()
+            self._units[key] = units
+        att, rep, blocked = units
+        u = task.zeta * att + task.eta * rep
+        u[blocked] = np.inf
+        return u
+
     def _clear(self) -> None:
         self.forget(*self.contours)
         for c in self.contours:
@@ -125,8 +145,7 @@ class _FieldExplorer(Explorer):
             rho0=_rho0(self.value("rho0_deg")),
             aggregate=self.value("aggregate"),
         )
-        field = task.field(self.cs)  # cached by the scenarios module, with its grid
-        u, _ = field.grid()
+        u = self.potential(task)
         z, top = P.clip_potential(u)
         rel = z / top  # 0 .. 1: the frame and the colour bar never change
         zs = rel[np.ix_(self.idx_surface, self.idx_surface)]
@@ -145,7 +164,7 @@ class _FieldExplorer(Explorer):
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
         return (
-            f"Potential ({field.aggregate} of the repulsive terms) is {u[i, j]:.3g} at the goal "
+            f"Potential ({task.aggregate} of the repulsive terms) is {u[i, j]:.3g} at the goal "
             f"and up to {u[free].max():.3g} on free cells; both plots show it divided by the "
             f"cut at {top:.3g}."
         )
