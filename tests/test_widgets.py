@@ -174,6 +174,20 @@ def test_arm_explorer_edge_values():
 # --------------------------------------------------------------------------- C-space explorer
 
 
+def _shown(w) -> np.ndarray:
+    """The occupancy the C-space image shows, ``[i, j]`` as ``CSpace.occupied``: its pixels
+    are exactly the map's colour for occupied or for free cells (one of the two)."""
+    img = np.asarray(w.image.get_array())
+    free, occupied = (np.all(img == c, axis=-1) for c in w.colours)
+    assert (free ^ occupied).all()
+    assert not np.array_equal(w.colours[0], w.colours[1])
+    return occupied.T
+
+
+def _assert_shows(w, occupied) -> None:
+    np.testing.assert_array_equal(_shown(w), occupied)
+
+
 def test_cspace_explorer_image_is_the_cspace_of_the_controls():
     w = widgets.cspace_explorer()
     _set(w, resolution_deg=4.0, radius=10.0)
@@ -183,7 +197,7 @@ def test_cspace_explorer_image_is_the_cspace_of_the_controls():
         w._workspace(),
         resolution_deg=4.0,
     )
-    np.testing.assert_array_equal(np.asarray(w.image.get_array()), cs.occupied.T)
+    _assert_shows(w, cs.occupied)
     assert tuple(w.image.get_extent()) == cs.extent_deg
     disc = w.obstacle_artists[w.value("obstacle")]
     assert disc.center == (w.controls["obstacle_x"].value, w.controls["obstacle_y"].value)
@@ -204,12 +218,12 @@ def test_cspace_explorer_pose_marker_and_collision_state():
 
 def test_cspace_explorer_zero_link_then_recovers():
     w = widgets.cspace_explorer()
-    image_before = np.asarray(w.image.get_array()).copy()
+    image_before = _shown(w)
     w.controls["l1"].value = 0
     _problem(w, "l1")
     w.controls["l1"].value = SC.arm.l1
     _healthy(w)
-    np.testing.assert_array_equal(np.asarray(w.image.get_array()), image_before)
+    np.testing.assert_array_equal(_shown(w), image_before)
 
 
 def test_cspace_explorer_edge_values():
@@ -492,7 +506,7 @@ def test_cspace_drag_moves_and_resizes_the_disc_and_the_cspace_follows():
     w = widgets.cspace_explorer()
     _set(w, resolution_deg=4.0)
     (disc,) = SC.workspace.obstacles
-    before = np.asarray(w.image.get_array()).copy()
+    before = _shown(w)
     cx, cy = disc.center
     w.drag(w.ax_ws, [(cx, cy), (cx + 5, cy + 2), (cx + 10, cy + 5)])
     _healthy(w)
@@ -503,8 +517,8 @@ def test_cspace_drag_moves_and_resizes_the_disc_and_the_cspace_follows():
     (grown,) = w.scenario.workspace.obstacles
     assert grown.center == moved.center and grown.radius == pytest.approx(disc.radius + 4)
     expect = build_cspace(w.scenario.arm, w.scenario.workspace, resolution_deg=4.0)
-    np.testing.assert_array_equal(np.asarray(w.image.get_array()), expect.occupied.T)
-    assert not np.array_equal(before, expect.occupied.T)
+    _assert_shows(w, expect.occupied)
+    assert not np.array_equal(before, expect.occupied)
 
 
 def test_cspace_any_workspace_add_edit_remove_and_read_back():
@@ -527,7 +541,7 @@ def test_cspace_any_workspace_add_edit_remove_and_read_back():
     sc = w.scenario
     assert isinstance(sc, scenarios.Scenario) and isinstance(rect, Rectangle)
     expect = build_cspace(sc.arm, sc.workspace, resolution_deg=4.0)
-    np.testing.assert_array_equal(np.asarray(w.image.get_array()), expect.occupied.T)
+    _assert_shows(w, expect.occupied)
     # the first obstacle is still editable by choosing it
     _set(w, obstacle=0)
     assert w.value("radius") == SC.workspace.obstacles[0].radius

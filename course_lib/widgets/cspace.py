@@ -116,6 +116,10 @@ class _CSpaceExplorer(Explorer):
         self.ax_ws.set_title("workspace: drag an obstacle or its edge")
         self.cs = scenario.cspace()
         self.image = P.draw_cspace(self.cs, ax=self.ax_cs)[0]
+        # shown as RGBA of the map's two colours: no colour mapping per redraw (half its cost)
+        im = self.image
+        self.colours = (np.asarray(im.cmap(im.norm([0, 1]))) * 255).round().astype(np.uint8)
+        im.set_data(self.rgba(self.cs))
         (self.marker,) = self.ax_cs.plot(
             [], [], "o", color="C3", markeredgecolor="w", markersize=9, label="pose"
         )
@@ -230,6 +234,11 @@ class _CSpaceExplorer(Explorer):
             resolution_deg=float(self.value("resolution_deg")),
         )
 
+    def rgba(self, cs: CSpace) -> np.ndarray:
+        """The C-space image: ``colours[1]`` (occupied) or ``colours[0]`` per cell,
+        shape ``(n, n, 4)``, beta up the rows as ``imshow`` wants it."""
+        return self.colours[cs.occupied.T.astype(np.intp)]
+
     # ------------------------------------------------------------ update
     def _compute(self) -> str:
         k = self.value("obstacle")
@@ -268,7 +277,7 @@ class _CSpaceExplorer(Explorer):
             # a new resolution moves the axis limits (half a cell each side): a full redraw
             self.invalidate(frame=cs.n != self.cs.n)
             self.cs = cs
-            self.image.set_data(cs.occupied.T)
+            self.image.set_data(self.rgba(cs))
             self.image.set_extent(cs.extent_deg)
             lo, hi = cs.extent_deg[:2]
             self.ax_cs.set_xlim(lo, hi)
