@@ -15,6 +15,7 @@ import time
 
 import browser_harness as bh
 import matplotlib
+import notebook7
 import numpy as np
 import pytest
 
@@ -271,7 +272,7 @@ def test_notebook7_opens_a_course_notebook_with_a_working_explorer(browser, note
     page = context.new_page()
     page.set_default_timeout(30_000)
     try:
-        report = bh.check_notebook7(page, notebook7_server, rel)
+        report = notebook7.check_notebook7(page, notebook7_server, rel)
         bh.screenshot(page, bh.ARTIFACTS_DIR / "notebook7-01_kinematics.png")
     finally:
         context.close()
