@@ -65,6 +65,7 @@ def test_every_notebook_has_two_to_four_exercises_each_with_a_check():
         "05_local_minima",
         "06_wavefront",
         "07_comparing_planners",
+        "08_beyond_the_grid",
     ]
     assert len(ALL) == len(set(ALL))
     for notebook, exercises in EXERCISES.items():

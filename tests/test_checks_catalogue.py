@@ -16,6 +16,7 @@ from pathlib import Path
 import nbformat
 import numpy as np
 import pytest
+import test_checks_nb08_beyond as nb08_wrong
 from oracles import FOUR, bfs_labels
 from scipy import ndimage
 
@@ -961,6 +962,59 @@ WRONG: dict[str, list[tuple[object, str]]] = {
     ],
 }
 
+
+# notebook 08 (beyond the grid): the slips its tests name, as named functions
+def shortcut_returns_none(path, i, segment_free):
+    return None
+
+
+def shortcut_returns_the_point(path, i, segment_free):
+    return nb08_wrong.shortcut_step(path, i, segment_free) and path[i]
+
+
+def edge_free_says_yes(collides, p, q, max_step_deg):
+    return "yes"
+
+
+def edge_free_as_int(collides, p, q, max_step_deg):
+    return int(nb08_wrong.edge_free(collides, p, q, max_step_deg))
+
+
+def relax_returns_none(cost, cell, occupied):
+    return None
+
+
+def relax_returns_two_values(cost, cell, occupied):
+    return cost[:2]
+
+
+WRONG.update(
+    {
+        "shortcut_step": [
+            (nb08_wrong.nearest, "furthest"),
+            (nb08_wrong.furthest_ignoring_freedom, "is not free"),
+            (nb08_wrong.first_free_from_end_no_fallback, "return i + 1"),
+            (shortcut_returns_none, "return"),
+            (shortcut_returns_the_point, "expected"),
+        ],
+        "edge_free": [
+            (nb08_wrong.endpoints_only, "Both endpoints are free"),
+            (nb08_wrong.ten_points, "no more than max_step_deg apart"),
+            (nb08_wrong.no_wrap, "wrap each difference"),
+            (edge_free_says_yes, "True or False"),
+            (edge_free_as_int, "True or False"),
+        ],
+        "relax": [
+            (nb08_wrong.diagonal_one, "sqrt(2) long"),
+            (nb08_wrong.no_min, "already had a lower cost"),
+            (nb08_wrong.into_obstacles, "occupied"),
+            (nb08_wrong.negative_wrap, "negative index"),
+            (relax_returns_none, "return"),
+            (relax_returns_two_values, "shape"),
+        ],
+    }
+)
+
 CATALOGUE = [(name, k) for name in WRONG for k in range(len(WRONG[name]))]
 
 
@@ -1040,7 +1094,7 @@ def test_no_code_outside_the_answer_cells_passes_a_check(name):
 # ---------------------------------------------------------------------------------------
 
 THINK = ["01_kinematics", "02_configuration_space", "05_local_minima", "06_wavefront"]
-THINK.append("07_comparing_planners")
+THINK += ["07_comparing_planners", "08_beyond_the_grid"]
 
 
 @pytest.mark.parametrize("notebook", THINK)

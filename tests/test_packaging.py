@@ -92,9 +92,12 @@ def _declared_dists(module: str) -> set[str]:
     return _module_owners().get(module) or {canonicalize_name(module)}
 
 
-def _imports_of(folder: str) -> set[str]:
-    files = list((ROOT / folder).rglob("*.py"))
-    local = {f.stem for f in files} | {f.name for f in (ROOT / folder).rglob("*") if f.is_dir()}
+def _imports_of(*folders: str) -> set[str]:
+    # a module of any of the folders is local to all of them (benchmarks import the browser
+    # harness of tests/browser)
+    files = [f for folder in folders for f in (ROOT / folder).rglob("*.py")]
+    dirs = [d for folder in folders for d in (ROOT / folder).rglob("*") if d.is_dir()]
+    local = {f.stem for f in files} | {d.name for d in dirs}
     names: set[str] = set()
     for f in files:
         names |= _top_imports(f.read_text(encoding="utf-8"))
@@ -122,7 +125,7 @@ def test_every_import_of_course_lib_and_the_notebooks_is_a_declared_runtime_depe
 
 
 def test_every_import_of_the_tests_and_benchmarks_is_declared_runtime_or_test():
-    imported = _imports_of("tests") | _imports_of("benchmarks")
+    imported = _imports_of("tests", "benchmarks")
     declared = _names(RUNTIME) | _names(TEST)
     # packaging comes with pip, pytest and jupyterlab; tomli is the Python 3.10 tomllib.
     others = imported - {"packaging", "tomli", "tomllib"}

@@ -25,13 +25,14 @@ MARKERS = ("BEGIN SOLUTION", "END SOLUTION", "BEGIN HIDDEN TESTS", "END HIDDEN T
 
 # Lines of the fixture's solutions and hidden tests: none may survive a release.
 SECRET_LINES = [
-    "x = xb + arm.l1 * math.cos(alpha) + arm.l2 * math.cos(alpha - beta)",
-    "y = yb + arm.l1 * math.sin(alpha) + arm.l2 * math.sin(alpha - beta)",
+    "e = np.stack([xb + arm.l1 * np.cos(alpha), yb + arm.l1 * np.sin(alpha)], axis=-1)",
+    "t = e + arm.l2 * np.stack([np.cos(alpha - beta), np.sin(alpha - beta)], axis=-1)",
     "d = math.hypot(x - arm.base[0], y - arm.base[1])",
     "return abs(arm.l1 - arm.l2) <= d <= arm.l1 + arm.l2",
     "assert checks.check_forward(forward).passed  # hidden",
     "The tip moves on a circle of radius l2 around the elbow.",
 ]
+IMPORTS = "import math\n\nimport numpy as np\n\nfrom course_lib import checks"
 SECRET_OUTPUT = "tip at (85.0, 10.0) -- SECRET OUTPUT"
 
 
@@ -82,12 +83,12 @@ def fixture_notebook() -> nbformat.NotebookNode:
     nb.metadata["celltoolbar"] = "Create Assignment"
     forward = new_code_cell(
         "def forward(arm, alpha, beta):\n"
-        '    """The tip position (x, y)."""\n'
+        '    """The elbow and tip positions, each (M, 2)."""\n'
         "    ### BEGIN SOLUTION\n"
         "    xb, yb = arm.base\n"
         f"    {SECRET_LINES[0]}\n"
         f"    {SECRET_LINES[1]}\n"
-        "    return x, y\n"
+        "    return e, t\n"
         "    ### END SOLUTION",
         metadata=solution_meta("forward"),
         execution_count=3,
@@ -136,7 +137,9 @@ def fixture_notebook() -> nbformat.NotebookNode:
     slider.metadata["scrolled"] = True
     nb.cells = [
         new_markdown_cell("# Fixture\nTwo exercises, easy to hard."),
-        new_code_cell("import math\n\nfrom course_lib import checks", execution_count=1),
+        new_code_cell(
+            "import math\n\nimport numpy as np\n\nfrom course_lib import checks", execution_count=1
+        ),
         forward,
         check_forward,
         reachable,
@@ -194,7 +197,7 @@ def test_solution_regions_become_nbgrader_stubs_at_their_indentation():
     student = release_notebook(fixture_notebook())
     forward = student.cells[2].source
     assert forward == (
-        'def forward(arm, alpha, beta):\n    """The tip position (x, y)."""\n'
+        'def forward(arm, alpha, beta):\n    """The elbow and tip positions, each (M, 2)."""\n'
         "    # YOUR CODE HERE\n    raise NotImplementedError()"
     )
     assert student.cells[3].source == "checks.check_forward(forward)"
@@ -202,7 +205,10 @@ def test_solution_regions_become_nbgrader_stubs_at_their_indentation():
         "Why is the tip's path a circle when only beta turns?\n\n" + TEXT_STUB
     )
     # code outside the regions is untouched
-    assert student.cells[1].source == "import math\n\nfrom course_lib import checks"
+    assert (
+        student.cells[1].source
+        == "import math\n\nimport numpy as np\n\nfrom course_lib import checks"
+    )
 
 
 def test_check_cells_are_locked_and_nbgrader_metadata_kept():
@@ -386,7 +392,9 @@ def check_outputs(nb):
     texts = []
     for cell in nb.cells:
         if cell.metadata.get("nbgrader", {}).get("grade") and cell.cell_type == "code":
-            (result,) = [o for o in cell.outputs if o.output_type == "execute_result"]
+            # a verdict is display_data: nbgrader reads an execute_result as a score
+            assert not [o for o in cell.outputs if o.output_type == "execute_result"]
+            (result,) = [o for o in cell.outputs if o.output_type == "display_data"]
             assert "text/html" in result.data
             texts.append(result.data["text/plain"])
     return texts

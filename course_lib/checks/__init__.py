@@ -55,8 +55,11 @@ Examples
 >>> result = check_forward(forward)
 >>> result.state, result.label
 ('todo', 'Not attempted yet')
+>>> import numpy as np
 >>> def forward(arm, alpha, beta):
-...     return arm.forward(alpha, beta)[1]
+...     elbow = np.asarray(arm.base) + arm.l1 * np.stack([np.cos(alpha), np.sin(alpha)], -1)
+...     turn = np.stack([np.cos(alpha - beta), np.sin(alpha - beta)], -1)
+...     return elbow, elbow + arm.l2 * turn
 >>> check_forward(forward).passed
 True
 """
