@@ -7,13 +7,14 @@ summary, is listed in ``docs/api.md``, generated from the docstrings by
 """
 
 from . import _backend
+from ._validate import MemoryBudgetError, memory_budget, set_memory_budget
 from .cspace import CSpace, build_cspace
-from .descent import basin_map, descent_outcomes, gradient_descent
+from .descent import DescentOptions, basin_map, descent_outcomes, gradient_descent
 from .geometry import Circle, Rectangle, Workspace
 from .kinematics import Arm, UnreachableError
 from .potential import PotentialField
 from .result import PlanResult
-from .wavefront import first_collision, wavefront, wavefront_path
+from .wavefront import first_collision, wave_labels, wave_path, wavefront, wavefront_path
 
 __all__ = [
     "Arm",
@@ -27,11 +28,18 @@ __all__ = [
     # planners
     "PotentialField",
     "gradient_descent",
+    "DescentOptions",
     "descent_outcomes",
     "basin_map",
     "wavefront",
     "wavefront_path",
+    "wave_labels",
+    "wave_path",
     "first_collision",
+    # memory: every grid-sized computation is refused beyond this budget
+    "MemoryBudgetError",
+    "memory_budget",
+    "set_memory_budget",
 ]
 
 __version__ = "0.1.0"

@@ -130,7 +130,6 @@ TIME_LIMIT = 20.0
 #: Environment variable that forces strict mode on (``1``) or off (``0``) for any grader.
 STRICT_ENV = "COURSE_CHECKS_STRICT"
 
-TWO_PI = 2.0 * np.pi
 
 _P = ParamSpec("_P")
 

@@ -14,14 +14,9 @@ from .. import plotting as P
 from .. import scenarios
 from ..descent import gradient_descent
 from ..kinematics import UnreachableError
-from ..wavefront import wavefront, wavefront_path
+from ..wavefront import first_collision, wavefront, wavefront_path
 from ._base import Explorer, Problem, _checkbox, _new_figure, _slider, _toggle
 from .field import _gain_slider, _rho0
-
-try:  # the agreed name (wave-release); check_path before the rename
-    from ..wavefront import first_collision
-except ImportError:  # pragma: no cover - depends on the branch merged
-    from ..wavefront import check_path as first_collision
 
 __all__ = ["descent_explorer", "wavefront_explorer"]
 
