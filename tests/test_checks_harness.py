@@ -563,6 +563,25 @@ def test_a_forbidden_library_call_fails_with_a_sentence():
     assert Arm(2.0, 1.0).forward(0.0, 0.0)[1][0] == 3.0  # put back
 
 
+def test_a_forbidden_call_inside_a_bare_except_is_still_refused():
+    def sly_forward(arm, alpha, beta):
+        try:
+            return tuple(arm.forward(alpha, beta)[1])
+        except:  # noqa: E722 - the slip under test: hide whatever the library call raises
+            return (3.0, 0.0)
+
+    @check("forward")
+    def check_own_forward(answer):
+        where = "for alpha = beta = 0"
+        got = call(answer, "forward", where, Arm(2.0, 1.0), 0.0, 0.0, forbidden=[(Arm, "forward")])
+        if not np.allclose(got, (3.0, 0.0)):
+            raise Fail("wrong.")
+        return "right."
+
+    result = check_own_forward(sly_forward)
+    assert result.state == "failed" and "calls `Arm.forward`" in result.message, result.message
+
+
 def test_a_decorated_check_says_it_returns_a_check_result():
     for name in checks.__all__:
         if name.startswith("check_"):

@@ -333,8 +333,9 @@ def _forbid(swap: _Swap, fn: Any, forbidden: Iterable[tuple[Any, str]], state: _
             caller = sys._getframe(1).f_globals.get("__name__", "")
             if caller == "course_lib" or caller.startswith("course_lib."):
                 return _original(*args, **kw)  # the library's own use of it is fine
+            # record and go on: raising here could be swallowed by a student's bare `except`
             state.forbidden_used = _label
-            raise _Forbidden
+            return _original(*args, **kw)
 
         swap.set(
             owner,

@@ -113,6 +113,7 @@ from ..kinematics import Arm
 from ._sandbox import (
     _Capture,
     _forbid,
+    _Forbidden,
     _Interrupted,
     _local,
     _OutOfTime,
@@ -412,6 +413,8 @@ def call(
         state_output = getattr(_local, "output", None)
         if state_output is not None and output not in state_output:
             state_output.append(output)
+    if error is None and state.forbidden_used is not None:
+        error = _Forbidden()  # the call was recorded; the verdict says which
     if error is None:
         if not isinstance(value, (type(None), bool, int, float, str)):
             if not any(value is a for a in args):

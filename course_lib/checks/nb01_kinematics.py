@@ -10,10 +10,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._constants import TWO_PI
 from ..kinematics import Arm
 from .common import FORWARD_INVERSE, check, collect, matching_slip, run
 from .harness import (
-    TWO_PI,
     Fail,
     arm_text,
     as_bool,

@@ -9,12 +9,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._constants import TWO_PI
 from ..cspace import build_cspace, collides
 from ..geometry import Circle, Rectangle, Workspace, segment_in_box, segment_point_distance
 from ..kinematics import Arm
 from .common import COLLISION_TESTS, check, helper_note, run, with_note
 from .harness import (
-    TWO_PI,
     Fail,
     arm_text,
     as_bool,

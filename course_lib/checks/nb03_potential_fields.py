@@ -10,9 +10,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._constants import TWO_PI
 from .common import as_number, check, helper_note, run, with_note
 from .harness import (
-    TWO_PI,
     Fail,
     as_point,
     call,

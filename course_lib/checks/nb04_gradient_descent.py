@@ -10,11 +10,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._constants import TWO_PI
 from ..cspace import CSpace
 from ..potential import PotentialField
 from .common import DESCENT, check, collect, helper_note, matching_slip, run, with_note
 from .harness import (
-    TWO_PI,
     Fail,
     as_bool,
     need_function,

@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._constants import TWO_PI
 from ..kinematics import Arm
 from ..wavefront import wavefront_path
 from .common import as_number, check, helper_note, line, matching_slip, run, scenarios, with_note
 from .harness import (
-    TWO_PI,
     Fail,
     arm_text,
     close,

@@ -9,9 +9,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._constants import TWO_PI
 from ..paths import segments_clear
 from .harness import (
-    TWO_PI,
     Fail,
     as_bool,
     as_number,
