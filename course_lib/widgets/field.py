@@ -164,9 +164,9 @@ class _FieldExplorer(Explorer):
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
         return (
-            f"Potential ({task.aggregate} of the repulsive terms) is {u[i, j]:.3g} at the goal "
-            f"and up to {u[free].max():.3g} on free cells; both plots show it divided by the "
-            f"cut at {top:.3g}."
+            f"Potential ({task.aggregate} of the repulsive terms) is {u[i, j]:.3g} in the grid "
+            f"cell nearest the goal and up to {u[free].max():.3g} on free cells; both plots "
+            f"show it divided by the cut at {top:.3g}."
         )
 
 
