@@ -186,8 +186,9 @@ def public_modules(package: str = PACKAGE) -> list[ModuleType]:
 
     Examples
     --------
-    >>> [m.__name__ for m in public_modules()][:2]
-    ['course_lib', 'course_lib.checks']
+    >>> names = [m.__name__ for m in public_modules()]
+    >>> names[0], "course_lib.checks" in names, "course_lib._validate" in names
+    ('course_lib', True, False)
     """
     root = importlib.import_module(package)
     found = [root]

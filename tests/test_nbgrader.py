@@ -23,8 +23,6 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from course_lib import checks
-
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ("01_kinematics", "04_gradient_descent", "07_comparing_planners")
 ASSIGNMENT = "ps1"
@@ -283,19 +281,6 @@ def test_all_stubs_score_zero(graded):
     assert sum(s for nb in got.values() for s in nb.values()) == 0
 
 
-def chained_supported() -> bool:
-    """Does check_descend grade a correct descend on its own while its helpers are stubs?"""
-    namespace: dict = {}
-    exec(solutions(instructor("04_gradient_descent"))["descend"], namespace)  # noqa: S102
-    namespace["np"] = __import__("numpy")
-
-    def stub(*args, **kwargs):
-        raise NotImplementedError()
-
-    namespace["descent_step"] = namespace["is_local_minimum"] = stub
-    return checks.check_descend(namespace["descend"]).passed
-
-
 def test_the_mixed_submission_scores_exactly_cell_by_cell(graded):
     want = expected(MIXED)
     got = graded["grades"]["mixed"]
@@ -309,11 +294,6 @@ def test_the_mixed_submission_scores_exactly_cell_by_cell(graded):
         for grade_id, points in cells.items():
             if (name, grade_id) not in chained:
                 assert got[name][grade_id] == points, (name, grade_id, got)
-    if got != want and not chained_supported():
-        pytest.xfail(
-            "check_descend does not yet grade descend on its own (the reference helpers "
-            "lent by course_lib.checks.nb04): grading-exercises' branch does"
-        )
     assert got == want
     total = sum(s for nb in want.values() for s in nb.values())
     assert sum(s for nb in got.values() for s in nb.values()) == total

@@ -544,6 +544,9 @@ def move_sliders(page, nb: dict, report: NotebookReport, *, mouse: bool = False)
 
 def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=False) -> None:
     handle.scroll_into_view_if_needed()
+    # to the middle of the view: at its top edge a sticky toolbar (Notebook 7's) would take
+    # the mouse press meant for the handle
+    handle.evaluate("e => e.scrollIntoView({block: 'center', inline: 'nearest'})")
     if not handle.is_visible():
         report.problems.append(f"{label}: its slider is not visible")
         return
