@@ -432,6 +432,29 @@ def test_kernel_interrupt_stops_a_student_loop_with_a_bare_except():
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
+def test_whatever_leaves_the_call_during_a_stop_is_reported_as_the_stop():
+    # Seen in CI: the repeated stop of Kernel > Interrupt can end in a RecursionError that
+    # leaves the student's call instead of the stop itself; the verdict must still say the
+    # check was stopped, not "your swallow raised RecursionError".
+    from course_lib.checks import _sandbox, harness
+
+    for stop, words in (
+        (_sandbox._Interrupted, "Kernel > Interrupt"),
+        (_sandbox._OutOfTime, "did not finish"),
+    ):
+        state = _sandbox._State(60.0)
+        watchdog = _sandbox._Watchdog(state, 60.0)
+        state.active, state.stopping = True, stop
+        watchdog.disarm()  # the student's call has ended while the stop was under way
+        with pytest.raises(harness.Fail, match=words):
+            harness._verdict_of(
+                RecursionError("maximum recursion depth"), None, "swallow", "", state
+            )
+        # and the next call of the same check is judged on its own
+        with pytest.raises(harness.Fail, match="raised ValueError"):
+            harness._verdict_of(ValueError("x"), None, "swallow", "", state)
+
+
 def test_after_a_check_the_process_state_is_restored():
     handlers = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGALRM)
     streams, trace = (sys.stdout, sys.stderr), sys.gettrace()

@@ -50,6 +50,9 @@ class _State:
         self.lock = threading.Lock()
         self.active = False  # inside the student's function
         self.stopping: type[_Stop] | None = None  # raise this on every line from now on
+        # the stop that was under way when the student's call ended: whatever exception then
+        # left the call (a stop, or what the student's handlers made of it) is the stop's
+        self.stopped: type[_Stop] | None = None
         self.call_frame: Any = None
         self.returned: list[tuple[str, str, Any]] = []
         self.forbidden_used: str | None = None
@@ -197,7 +200,7 @@ class _Watchdog:
         try:
             with state.lock:
                 state.active = False
-                state.stopping = None
+                state.stopped, state.stopping = state.stopping, None
             if self.injected:  # a stop sent but not yet delivered arrives here, not later
                 for _ in range(1000):
                     pass

@@ -432,9 +432,10 @@ def _verdict_of(error: BaseException, fn: Any, fname: str, where: str, state: _S
             f"your {fname} calls `{used}` {where}; the exercise asks you to write that part "
             "yourself, not to call the library."
         ) from None
-    if isinstance(error, _OutOfTime):
+    stopped, state.stopped = state.stopped, None
+    if isinstance(error, _OutOfTime) or stopped is _OutOfTime:
         raise Fail(_out_of_time(fname, where, state)) from None
-    if isinstance(error, _Interrupted):
+    if isinstance(error, _Interrupted) or stopped is _Interrupted:
         raise Fail(
             f"the check was stopped (Kernel > Interrupt) while your {fname} was running {where}; "
             "if it was stuck, look for a loop that never ends."
