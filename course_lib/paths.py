@@ -23,7 +23,6 @@ from .geometry import Workspace
 from .kinematics import Arm
 
 __all__ = [
-    "CollisionTest",
     "collision_test",
     "joint_length",
     "tip_travel",

@@ -228,8 +228,9 @@ def weighted_path(
     --------
     >>> occ = np.zeros((5, 5), dtype=bool)
     >>> occ[1:4, 2] = True
-    >>> weighted_path(occ, (2, 0), (2, 4)).tolist()
-    [[2, 0], [3, 1], [4, 2], [3, 3], [2, 4]]
+    >>> p = weighted_path(occ, (2, 0), (2, 4))  # round the wall, either side (a tie)
+    >>> p[0].tolist(), p[-1].tolist(), len(p), sorted({int(abs(r - 2)) for r in p[:, 0]})
+    ([2, 0], [2, 4], 5, [0, 1, 2])
     """
     occ = _occupancy(occupied)
     s = _cell("start", start, occ)

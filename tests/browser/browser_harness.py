@@ -572,17 +572,23 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
     key = "ArrowLeft" if at_max else "ArrowRight"
     if mouse:
         key = "a mouse drag"
-        box = handle.bounding_box()
-        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-        page.mouse.move(x, y)
-        page.mouse.down()
-        for k in range(1, 6):
-            page.mouse.move(x + (-6 if at_max else 6) * k, y)
-        page.mouse.up()
+        after = None
+        for _ in range(3):  # a drag that lands while the page still settles is tried again
+            page.wait_for_timeout(300)
+            box = handle.bounding_box()
+            x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            page.mouse.move(x, y)
+            page.mouse.down()
+            for k in range(1, 6):
+                page.mouse.move(x + (-6 if at_max else 6) * k, y)
+            page.mouse.up()
+            after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT / 3)
+            if after:
+                break
     else:
         handle.focus()
         page.keyboard.press(key)
-    after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT)
+        after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT)
     if not after:
         report.problems.append(f"{label}: {key} on its slider did not change the readout")
         return
