@@ -578,9 +578,12 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
             box = handle.bounding_box()
             x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
             page.mouse.move(x, y)
+            page.wait_for_timeout(100)
             page.mouse.down()
-            for k in range(1, 6):
-                page.mouse.move(x + (-6 if at_max else 6) * k, y)
+            page.wait_for_timeout(100)
+            # in small steps with time between them, so that a loaded page sees every move
+            page.mouse.move(x + (-30 if at_max else 30), y, steps=15)
+            page.wait_for_timeout(100)
             page.mouse.up()
             after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT / 3)
             if after:
