@@ -446,6 +446,7 @@ def test_whatever_leaves_the_call_during_a_stop_is_reported_as_the_stop():
         watchdog = _sandbox._Watchdog(state, 60.0)
         state.active, state.stopping = True, stop
         watchdog.disarm()  # the student's call has ended while the stop was under way
+        watchdog.disarm()  # and again, as call() does when the first disarm was interrupted
         with pytest.raises(harness.Fail, match=words):
             harness._verdict_of(
                 RecursionError("maximum recursion depth"), None, "swallow", "", state

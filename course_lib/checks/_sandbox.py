@@ -200,7 +200,9 @@ class _Watchdog:
         try:
             with state.lock:
                 state.active = False
-                state.stopped, state.stopping = state.stopping, None
+                if state.stopping is not None:  # a second disarm must not forget it
+                    state.stopped = state.stopping
+                state.stopping = None
             if self.injected:  # a stop sent but not yet delivered arrives here, not later
                 for _ in range(1000):
                     pass
