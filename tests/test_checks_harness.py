@@ -337,7 +337,8 @@ def test_the_module_time_limit_is_read_when_the_check_runs(monkeypatch):
 
 SWALLOWER = """
     import signal, sys, threading, time
-    from course_lib.checks import harness
+    from course_lib.checks import _sandbox, harness
+    {mechanism}
 
     def swallow(*args):  # bare excepts, nested: each swallows one stop
         while True:
@@ -370,20 +371,37 @@ SWALLOWER = """
 """
 
 
-def test_a_bare_except_in_a_loop_cannot_swallow_the_time_limit():
-    code = SWALLOWER.format(limit=0.5, run="result = check_swallow(swallow)")
+#: Every line of a stopped call raises through ``sys.monitoring`` (Python 3.12 and later) or,
+#: without it, through the line tracer; both are tested wherever they can run.
+MECHANISMS = [
+    pytest.param("", id="default"),
+    pytest.param("_sandbox._MONITORING = None", id="line-tracer"),
+]
+
+
+@pytest.fixture(params=MECHANISMS)
+def swallower(request):
+    """SWALLOWER, with the stopping mechanism of this parameter."""
+    if not request.param and getattr(sys, "monitoring", None) is None:
+        pytest.skip("the default is the line tracer on this Python")
+    return SWALLOWER.replace("{mechanism}", request.param)
+
+
+def test_a_bare_except_in_a_loop_cannot_swallow_the_time_limit(swallower):
+    code = swallower.format(limit=0.5, run="result = check_swallow(swallow)")
     out = run_python(code, timeout=120)  # a harness that cannot stop it times out here
     lines = out.stdout.splitlines()
     assert lines[0].startswith("failed | Your swallow did not finish within 0.5 s"), out
     assert lines[1] == "0.0 None"  # the alarm disarmed, the tracer removed
 
 
-def test_a_check_outside_the_main_thread_has_its_time_limit_too():
+@pytest.mark.parametrize("loop", ["swallow_once", "swallow"])
+def test_a_check_outside_the_main_thread_has_its_time_limit_too(swallower, loop):
     run = textwrap.indent(
-        textwrap.dedent("""
+        textwrap.dedent(f"""
         box = []
         worker = threading.Thread(
-            target=lambda: box.append(check_swallow(swallow_once)), daemon=True
+            target=lambda: box.append(check_swallow({loop})), daemon=True
         )
         worker.start()
         worker.join(15)
@@ -392,7 +410,7 @@ def test_a_check_outside_the_main_thread_has_its_time_limit_too():
         """),
         "    ",
     )
-    out = run_python(SWALLOWER.format(limit=0.5, run=run.strip()), timeout=120)
+    out = run_python(swallower.format(limit=0.5, run=run.strip()), timeout=120)
     assert "failed | Your swallow did not finish within 0.5 s" in out.stdout, out
 
 
@@ -417,7 +435,7 @@ def _call_once(answer):
     return "finished."
 
 
-def test_kernel_interrupt_stops_a_student_loop_with_a_bare_except():
+def test_kernel_interrupt_stops_a_student_loop_with_a_bare_except(swallower):
     run = """
     def interrupt():
         time.sleep(0.5)
@@ -426,7 +444,7 @@ def test_kernel_interrupt_stops_a_student_loop_with_a_bare_except():
     threading.Thread(target=interrupt, daemon=True).start()
     result = check_swallow(swallow)
     """
-    code = SWALLOWER.format(limit=60, run=textwrap.dedent(run).strip().replace("\n", "\n    "))
+    code = swallower.format(limit=60, run=textwrap.dedent(run).strip().replace("\n", "\n    "))
     out = run_python(code, timeout=120)
     assert "failed | The check was stopped (Kernel > Interrupt)" in out.stdout, out
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -8,7 +8,6 @@ and warnings; and temporary replacements in the student's globals and library at
 
 from __future__ import annotations
 
-import _thread
 import ctypes
 import functools
 import io
@@ -66,45 +65,120 @@ def _state(default_budget: float) -> _State:
     return state if state is not None else _State(default_budget)
 
 
-def _trace_from(frame: Any, state: _State) -> None:
-    """Make every frame from ``frame`` up to the student's call raise ``state.stopping``."""
-    chain = []
-    while frame is not None and frame is not state.call_frame:
-        chain.append(frame)
-        frame = frame.f_back
-    if frame is None:  # not inside the student's call: nothing to stop
-        return
-    for f in chain:
-        f.f_trace = _line_tracer
-    sys.settrace(_new_frame_tracer)
-
+# Once a stop is under way, every line of the student's frames raises it, so that a bare
+# ``except:`` that swallows one stop meets the next on its very next line, however the
+# handlers are nested. Two ways to do that:
+#
+# - Python 3.12 and later: a ``sys.monitoring`` LINE callback. A callback that raises keeps
+#   its events on.
+# - Older Pythons: a ``sys.settrace`` line tracer. CPython switches tracing off for the thread
+#   when a tracer raises and drops that frame's tracer; the tracer object's ``__del__``, which
+#   runs just then, switches it back on (see :class:`_LineTracer`).
+_MONITORING: Any = getattr(sys, "monitoring", None)
+_lines_lock = threading.Lock()
+_lines_users = 0  # watchdogs that have every line raising right now (all threads)
+_lines_tool: int | None = None  # our sys.monitoring tool id, once claimed
 
 #: Code files whose frames a stop never raises in: the harness itself cleans up there.
 _SAFE_FILES = {__file__, __file__.replace("_sandbox.py", "harness.py"), threading.__file__}
 
 
-def _line_tracer(frame: Any, event: str, arg: Any) -> Any:
+def _stopping() -> type[_Stop] | None:
+    """The stop to raise in this thread now, if its student's call is being stopped."""
     state = getattr(_local, "state", None)
-    stop = state.stopping if state is not None and state.active else None
-    if stop is None or frame.f_code.co_filename in _SAFE_FILES:
+    return state.stopping if state is not None and state.active else None
+
+
+def _on_line(code: Any, line: int) -> Any:
+    """The LINE callback: raise the stop in the thread whose student's call is being stopped."""
+    stop = _stopping()
+    if stop is None or code.co_filename in _SAFE_FILES:
         return None
-    if event == "line":
-        if threading.current_thread() is threading.main_thread():
-            # Not raised here: CPython turns tracing off when a tracer raises. Our SIGINT
-            # handler raises it in the student's frame instead, and tracing stays on, so
-            # every line raises again however the student's handlers are nested.
-            _thread.interrupt_main(signal.SIGINT)
-            return _line_tracer
-        raise stop  # another thread: raised here, and repeated by the watchdog thread
-    return _line_tracer
+    raise stop
+
+
+def _claim_tool() -> int | None:
+    """A free ``sys.monitoring`` tool id with :func:`_on_line` registered, or None."""
+    global _lines_tool
+    if _lines_tool is None and _MONITORING is not None:
+        for tool in (4, 3):  # 0, 1, 2 and 5 are the debugger's, coverage's, profiler's, ...
+            try:
+                _MONITORING.use_tool_id(tool, "course_lib checks")
+            except ValueError:  # someone else's
+                continue
+            _MONITORING.register_callback(tool, _MONITORING.events.LINE, _on_line)
+            _lines_tool = tool
+            break
+    return _lines_tool
+
+
+def _lines_raise(on: bool) -> bool:
+    """Make every line of every stopping student's call raise (``on``), or stop that; False
+    when ``sys.monitoring`` is not there to do it."""
+    global _lines_users
+    with _lines_lock:
+        tool = _claim_tool()
+        if tool is None:
+            return False
+        _lines_users += 1 if on else -1
+        if _lines_users == (1 if on else 0):
+            _MONITORING.set_events(tool, _MONITORING.events.LINE if on else 0)
+        return True
+
+
+def _student_frames(frame: Any, call_frame: Any) -> list[Any] | None:
+    """The frames from ``frame`` up to (not including) ``call_frame``, the harness's frame that
+    called the student's function; None when ``frame`` is not inside that call."""
+    chain = []
+    while frame is not None and frame is not call_frame:
+        chain.append(frame)
+        frame = frame.f_back
+    return chain if frame is not None else None
+
+
+class _LineTracer:
+    """The local tracer of one student's frame while a stop is under way (Python < 3.12).
+
+    On a line it raises the stop. CPython then switches tracing off and drops this object,
+    whose only reference is the frame's ``f_trace``; :meth:`__del__` runs at that moment, still
+    in the student's thread, and puts tracing back on the student's frames, so the next line
+    raises again.
+    """
+
+    def __call__(self, frame: Any, event: str, arg: Any) -> Any:
+        stop = _stopping()
+        if stop is None or frame.f_code.co_filename in _SAFE_FILES:
+            return None
+        if event == "line":
+            del self  # the traceback keeps this frame: it must not keep the tracer alive
+            raise stop
+        return self
+
+    def __del__(self) -> None:
+        try:
+            if _stopping() is not None:
+                chain = _student_frames(sys._getframe(1), _local.state.call_frame)
+                if chain is not None:
+                    _trace_lines(chain, switch_on=True)
+        except Exception:  # noqa: S110 - at interpreter exit: nothing to put back
+            pass
+
+
+def _trace_lines(chain: list[Any], *, switch_on: bool) -> None:
+    """Give each of the student's frames in ``chain`` a :class:`_LineTracer`; ``switch_on``
+    (only in the student's own thread) switches this thread's tracing on as well."""
+    for f in chain:
+        if f.f_code.co_filename not in _SAFE_FILES and not isinstance(f.f_trace, _LineTracer):
+            f.f_trace = _LineTracer()
+    if switch_on:
+        sys.settrace(_new_frame_tracer)
 
 
 def _new_frame_tracer(frame: Any, event: str, arg: Any) -> Any:
-    state = getattr(_local, "state", None)
-    stop = state.stopping if state is not None and state.active else None
-    if stop is None or frame.f_code.co_filename in _SAFE_FILES:
+    """The global tracer: a frame the student's call starts while stopping gets a line tracer."""
+    if _stopping() is None or frame.f_code.co_filename in _SAFE_FILES:
         return None
-    raise stop
+    return _LineTracer()
 
 
 #: Seconds between repeated stops once the budget is spent (each breaks one enclosing handler).
@@ -116,9 +190,11 @@ class _Watchdog:
 
     In the main thread (with ``SIGALRM``) a signal raises the stop and then repeats every
     :data:`_REPEAT` seconds; elsewhere a watchdog thread raises it in the student's thread
-    (``PyThreadState_SetAsyncExc``) and repeats it. Between repeats every line of the student's
-    frames raises it too. A ``try``/``except`` that swallows one stop meets the next, so the
-    student's code unwinds however its handlers are nested.
+    (``PyThreadState_SetAsyncExc``) and repeats it. From the first stop on, every line of the
+    student's frames raises it too (``sys.monitoring`` or :class:`_LineTracer`). A
+    ``try``/``except`` that swallows one stop meets the next on its next line, so the student's
+    code unwinds however its handlers are nested. No handler here asks for another signal:
+    one that did could run inside itself, without end.
     """
 
     def __init__(self, state: _State, seconds: float) -> None:
@@ -136,6 +212,7 @@ class _Watchdog:
         self.trace = sys.gettrace()
         self.thread_id = threading.get_ident()
         self.injected = False
+        self.lines = False  # every line raising through sys.monitoring, switched on by us
 
     def _fire(self, kind: type[_Stop], frame: Any) -> None:
         state = self.state
@@ -147,11 +224,23 @@ class _Watchdog:
             state.stopping = kind
             if self.alarm:  # keep stopping until the student's code has unwound
                 signal.setitimer(signal.ITIMER_REAL, _REPEAT, _REPEAT)
+        self._every_line(frame)
         if frame is not None and frame.f_code.co_filename in _SAFE_FILES:
-            _thread.interrupt_main(signal.SIGINT)  # raise it in the student's frame instead
-            return
-        _trace_from(frame, state)
+            return  # not in the harness's own frames: the student's next line raises it
         raise state.stopping
+
+    def _every_line(self, frame: Any) -> bool:
+        """From now on every line of the student's frames raises the stop (called once the
+        stop is under way, from a signal handler or the watchdog thread, with the student's
+        thread's current ``frame``). True when ``frame`` is inside the student's call."""
+        chain = _student_frames(frame, self.state.call_frame)
+        if chain is None:
+            return False
+        if not self.lines:
+            self.lines = _lines_raise(True)
+        if not self.lines:  # no sys.monitoring: the line tracer
+            _trace_lines(chain, switch_on=threading.get_ident() == self.thread_id)
+        return True
 
     def _on_alarm(self, signum: int, frame: Any) -> None:
         self._fire(_OutOfTime, frame)
@@ -169,14 +258,7 @@ class _Watchdog:
                     return
                 if state.stopping is None:
                     state.stopping = _OutOfTime
-                frame = sys._current_frames().get(self.thread_id)
-                chain = []
-                while frame is not None and frame is not state.call_frame:
-                    chain.append(frame)
-                    frame = frame.f_back
-                if frame is not None:  # the student's frames raise on their next line
-                    for f in chain:
-                        f.f_trace = _line_tracer
+                if self._every_line(sys._current_frames().get(self.thread_id)):
                     self.injected = _async_raise(self.thread_id, state.stopping) or self.injected
             if self.done.wait(_REPEAT):
                 return
@@ -190,7 +272,8 @@ class _Watchdog:
             self.previous[signal.SIGALRM] = signal.signal(signal.SIGALRM, self._on_alarm)
             signal.setitimer(signal.ITIMER_REAL, self.seconds)
         else:
-            sys.settrace(_new_frame_tracer)  # so that frames can be made to stop later
+            if _MONITORING is None:
+                sys.settrace(_new_frame_tracer)  # so that frames can be made to stop later
             self.watcher = threading.Thread(target=self._watch, daemon=True)
             self.watcher.start()
         state.active = True
@@ -209,6 +292,9 @@ class _Watchdog:
         except _Stop:
             pass
         self.done.set()
+        if self.lines:
+            self.lines = False
+            _lines_raise(False)
         sys.settrace(self.trace)
         if self.alarm:
             signal.setitimer(signal.ITIMER_REAL, 0)
