@@ -665,3 +665,42 @@ def test_a_check_in_the_main_thread_after_one_in_a_thread_still_stops():
     """
     out = run_python(code, timeout=120)
     assert out.stdout.split() == ["failed", "failed", "failed"], out
+
+
+def test_kernel_interrupt_in_a_real_kernel_stops_the_check_and_the_kernel_goes_on():
+    # What a student does: a check of a function stuck in nested bare excepts, then
+    # Kernel > Interrupt. The verdict says so, and the next cell runs.
+    jupyter_client = pytest.importorskip("jupyter_client")
+    km, kc = jupyter_client.manager.start_new_kernel(
+        kernel_name="python3", env=clean_env(), cwd=str(ROOT)
+    )
+    try:
+        cell = SWALLOWER.replace("{mechanism}", "").format(limit=60, run="check_swallow(swallow)")
+        cell = textwrap.dedent(cell).split("\nprint(result.state")[0]  # the verdict is shown
+        msg_id = kc.execute(cell)
+        time.sleep(2)
+        km.interrupt_kernel()
+        shown = []
+        while True:
+            msg = kc.get_iopub_msg(timeout=60)
+            if msg["parent_header"].get("msg_id") != msg_id:
+                continue
+            if msg["msg_type"] == "display_data":
+                shown.append(msg["content"]["data"]["text/plain"])
+            if msg["msg_type"] == "status" and msg["content"]["execution_state"] == "idle":
+                break
+        assert any("The check was stopped (Kernel > Interrupt)" in s for s in shown), shown
+        printed: list[str] = []
+
+        def hook(msg):
+            if msg["msg_type"] == "stream":
+                printed.append(msg["content"]["text"])
+
+        reply = kc.execute_interactive(
+            "import sys; print(sys.gettrace())", timeout=30, output_hook=hook
+        )
+        assert reply["content"]["status"] == "ok"
+        assert "".join(printed).strip() == "None"  # no tracer left behind
+    finally:
+        kc.stop_channels()
+        km.shutdown_kernel(now=True)
