@@ -22,6 +22,33 @@ def median_time(fn: Callable[[], object], *, repeat: int = 7, min_time: float = 
     return times[len(times) // 2]
 
 
+def paired_ratio(
+    fn: Callable[[], object], baseline: Callable[[], object], *, repeat: int = 15
+) -> tuple[float, float, float]:
+    """Time ``fn`` and ``baseline`` alternately, ``repeat`` pairs (after one warm-up each).
+
+    Returns the median time of each and the median of the per-pair ratios ``fn / baseline``:
+    a pair runs within milliseconds, so a busy machine slows both of it alike, and the ratio
+    holds where two separate medians drift apart.
+    """
+    fn()
+    baseline()
+    mine, theirs, ratios = [], [], []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        t1 = time.perf_counter()
+        baseline()
+        t2 = time.perf_counter()
+        mine.append(t1 - t0)
+        theirs.append(t2 - t1)
+        ratios.append((t1 - t0) / (t2 - t1))
+    for xs in (mine, theirs, ratios):
+        xs.sort()
+    mid = repeat // 2
+    return mine[mid], theirs[mid], ratios[mid]
+
+
 def peak_memory(fn: Callable[[], object]) -> tuple[object, int]:
     """Run ``fn`` once under tracemalloc; return its result and the peak bytes allocated."""
     tracemalloc.start()

@@ -33,7 +33,7 @@ import math
 import time
 
 import numpy as np
-from _timing import Row, median_time
+from _timing import Row, median_time, paired_ratio
 from scipy import ndimage, signal
 
 import course_lib.potential as potential_module
@@ -99,7 +99,7 @@ def _bare_kernel(field: PotentialField) -> np.ndarray:
 
 
 def _clear_kernel_cache() -> None:
-    for name in ("_kernel_spectrum", "_kernel_floor"):
+    for name in ("_kernel_spectra", "_count_spectrum", "_kernel_floor"):
         cache = getattr(potential_module, name, None)
         if cache is not None:
             cache.cache_clear()
@@ -116,10 +116,8 @@ def _grid_against_bare(rows: list[Row], resolution_deg: float) -> None:
     kernel = _bare_kernel(probe)
     free = ~cs.occupied
     bare = {
-        "sum": median_time(lambda: signal.fftconvolve(src, kernel, mode="same"), repeat=9),
-        "max": median_time(
-            lambda: ndimage.distance_transform_edt(free, sampling=cs.step), repeat=9
-        ),
+        "sum": lambda: signal.fftconvolve(src, kernel, mode="same"),
+        "max": lambda: ndimage.distance_transform_edt(free, sampling=cs.step),
     }
     tool = {"sum": "one bare fftconvolve", "max": "one bare distance_transform_edt"}
     for aggregate in ("sum", "max"):
@@ -132,8 +130,8 @@ def _grid_against_bare(rows: list[Row], resolution_deg: float) -> None:
                     cs, goal, sc.zeta, sc.eta, sc.rho0, aggregate=aggregate
                 ).grid()
 
-            t = median_time(build, repeat=9)
-            ratio = t / bare[aggregate]
+            # timed in alternation with the bare call: the ratio is the median of the pairs'
+            t, t_bare, ratio = paired_ratio(build, bare[aggregate], repeat=15)
             ok = "meets" if ratio <= 3 else "MISSES"
             label = f'PotentialField(...).grid() "{aggregate}", {n} x {n} ({resolution_deg:g} deg)'
             if aggregate == "sum":
@@ -143,8 +141,8 @@ def _grid_against_bare(rows: list[Row], resolution_deg: float) -> None:
                     label,
                     t,
                     tool[aggregate],
-                    bare[aggregate],
-                    f"{ok} the 3x goal: {ratio:.2f}x the bare call",
+                    t_bare,
+                    f"{ok} the 3x goal: {ratio:.2f}x the bare call (median of 15 alternating pairs)",
                 )
             )
 

@@ -417,8 +417,9 @@ class PotentialField:
             else:
                 rep_pot, rep_fa, rep_fb = self._grid_sum()
             pot += rep_pot
-            fa = fa + rep_fa
-            fb = fb + rep_fb
+            rep_fa += fa  # in place: the repulsion's arrays are this call's own
+            rep_fb += fb
+            fa, fb = rep_fa, rep_fb
         else:
             fa, fb = fa.copy(), fb.copy()
         # masks on the 2-d components, then one stack (masking the (N, N, 2) array is slow)
@@ -451,17 +452,17 @@ class PotentialField:
         r = self._kernel_radius()
         size = _fft_size(n, r)
         # out[q] = sum_k occ[k] * K[q - k]: a linear convolution, padded to `size`; only the
-        # n x n centre of the result is transformed back.
+        # n x n centre of the result is transformed back. The three kernels (potential and
+        # the two force components) go through each transform together.
         src = sfft.fft(sfft.rfft(cs.occupied.astype(float), n=size, axis=1), n=size, axis=0)
 
-        def back(spectrum: NDArray) -> NDArray:
-            rows = sfft.ifft(src * spectrum, axis=0)[r : r + n]
-            return sfft.irfft(rows, n=size, axis=1)[:, r : r + n]
+        def back(spectra: NDArray) -> NDArray:
+            rows = sfft.ifft(src * spectra, axis=-2)[..., r : r + n, :]
+            return sfft.irfft(rows, n=size, axis=-1)[..., r : r + n]
 
-        rep_pot, rep_fa, rep_fb = (
-            self.eta * back(_kernel_spectrum(n, self.rho0, r, size, which))
-            for which in ("potential", "force a", "force b")
-        )
+        rep = back(_kernel_spectra(n, self.rho0, r, size))
+        rep *= self.eta
+        rep_pot, rep_fa, rep_fb = rep
         # FFT round-off leaves tiny values where no obstacle point is within rho0: clear
         # them. Every cell with an obstacle point within rho0 has a repulsive potential of
         # at least the kernel's smallest nonzero value, kmin; the round-off of an FFT
@@ -473,9 +474,8 @@ class PotentialField:
         if 0.5 * kmin > _ROUNDOFF_SAFETY * noise:
             far = rep_pot < 0.5 * kmin * self.eta
         else:
-            far = back(_kernel_spectrum(n, self.rho0, r, size, "count")) < 0.5
-        for rep in (rep_pot, rep_fa, rep_fb):
-            np.copyto(rep, 0.0, where=far)
+            far = back(_count_spectrum(n, self.rho0, r, size)) < 0.5
+        np.copyto(rep, 0.0, where=far)
         return rep_pot, rep_fa, rep_fb
 
 
@@ -485,8 +485,10 @@ _ROUNDOFF_SAFETY = 1000.0
 
 
 def _fft_size(n: int, r: int) -> int:
-    """The padded FFT length of a linear convolution of ``n`` samples with ``2r + 1``."""
-    return int(sfft.next_fast_len(n + 2 * r, real=True))
+    """The FFT length for the centre ``n`` samples of the linear convolution of ``n`` samples
+    with ``2r + 1``: the full result has ``n + 2r``, and a length ``S`` folds its sample
+    ``m + S`` onto ``m``; the centre is ``r <= m < r + n``, so ``S >= n + r`` keeps it exact."""
+    return int(sfft.next_fast_len(n + r, real=True))
 
 
 def _terms(d: NDArray, rho0: float, eta: float) -> tuple[NDArray, NDArray, NDArray]:
@@ -518,20 +520,25 @@ def _offset_tables(
 
 
 @lru_cache(maxsize=16)
-def _kernel_spectrum(n: int, rho0: float, r: int, size: int, which: str) -> NDArray:
-    """FFT of one ``"sum"`` kernel for ``eta = 1`` ("potential", "force a", "force b", or
-    "count": the indicator of offsets within rho0), zero-padded to ``size x size``.
+def _kernel_spectra(n: int, rho0: float, r: int, size: int) -> NDArray:
+    """FFTs of the three ``"sum"`` kernels for ``eta = 1`` (potential, force a, force b),
+    zero-padded to ``size x size``: one ``(3, size, size // 2 + 1)`` array.
 
     Cached, since an explorer rebuilds fields with other gains or goals on the same grid.
     """
-    step = TWO_PI / n
-    if which == "count":
-        k = np.arange(-r, r + 1) * step
-        kernel = (np.hypot(k[:, None], k[None, :]) < rho0).astype(float)
-    else:
-        tables = _offset_tables(step, rho0, 1.0, r)
-        kernel = tables[("potential", "force a", "force b").index(which)]
-    out = sfft.fft(sfft.rfft(kernel, n=size, axis=1), n=size, axis=0)
+    kernels = np.stack(_offset_tables(TWO_PI / n, rho0, 1.0, r))
+    return _spectrum(kernels, size)
+
+
+@lru_cache(maxsize=16)
+def _count_spectrum(n: int, rho0: float, r: int, size: int) -> NDArray:
+    """FFT of the indicator of the offsets within rho0, zero-padded to ``size x size``."""
+    k = np.arange(-r, r + 1) * (TWO_PI / n)
+    return _spectrum((np.hypot(k[:, None], k[None, :]) < rho0).astype(float), size)
+
+
+def _spectrum(kernel: NDArray, size: int) -> NDArray:
+    out = sfft.fft(sfft.rfft(kernel, n=size, axis=-1), n=size, axis=-2)
     out.flags.writeable = False  # private to this module, never handed out
     return out
 

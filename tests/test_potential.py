@@ -276,6 +276,21 @@ def test_large_rho0_kernel_is_capped_to_the_grid() -> None:
     np.testing.assert_allclose(pot[~occ], u_ref, rtol=1e-9)
 
 
+@pytest.mark.parametrize(("n", "rho0"), [(12, 0.9), (17, 2.0), (10, 100.0), (31, 1.3)])
+def test_sum_grid_takes_nothing_from_the_opposite_border(n: int, rho0: float) -> None:
+    # Obstacle points along two borders: an FFT too short for the linear convolution folds
+    # the repulsion of one border onto the other.
+    occ = np.zeros((n, n), dtype=bool)
+    occ[0, : n // 2] = True
+    occ[n // 3 :, -1] = True
+    cs = CSpace.from_occupancy(occ)
+    field = PotentialField(cs, goal=(3.0, 3.0), zeta=0.5, eta=0.3, rho0=rho0, aggregate="sum")
+    pot, force = field.grid()
+    u_ref, f_ref = brute_force(field, samples(cs)[~occ])
+    np.testing.assert_allclose(pot[~occ], u_ref, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(force[~occ], f_ref, rtol=1e-9, atol=1e-9)
+
+
 # ----------------------------------------------------------------------------- validation
 @pytest.fixture
 def cs() -> CSpace:
