@@ -542,6 +542,29 @@ def move_sliders(page, nb: dict, report: NotebookReport, *, mouse: bool = False)
             _move_slider(page, cells.nth(i), handles.first, _cell_label(nb, i), report, mouse)
 
 
+#: What is under the page point (x, y): "handle" for a slider's handle (or inside it), else
+#: the element's tag and classes, for the report.
+_HIT_JS = """([x, y]) => {
+  const e = document.elementFromPoint(x, y);
+  if (!e) return 'nothing';
+  if (e.closest('.noUi-handle')) return 'handle';
+  return (e.tagName + '.' + String(e.className)).slice(0, 80);
+}"""
+
+
+def _steady_box(page, handle, tries: int = 20) -> dict | None:
+    """The handle's bounding box once it stops moving (two reads 100 ms apart agree): a
+    notebook that is still laying out its cells moves it between the read and the press."""
+    last = None
+    for _ in range(tries):
+        box = handle.bounding_box()
+        if box and last and all(abs(box[k] - last[k]) < 0.5 for k in ("x", "y")):
+            return box
+        last = box
+        page.wait_for_timeout(100)
+    return last
+
+
 def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=False) -> None:
     handle.scroll_into_view_if_needed()
     # to the middle of the view: at its top edge a sticky toolbar (Notebook 7's) would take
@@ -573,10 +596,19 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
     if mouse:
         key = "a mouse drag"
         after = None
-        for _ in range(3):  # a drag that lands while the page still settles is tried again
+        hits = []
+        for _ in range(4):  # a drag that lands while the page still settles is tried again
             page.wait_for_timeout(300)
-            box = handle.bounding_box()
+            handle.evaluate("e => e.scrollIntoView({block: 'center', inline: 'nearest'})")
+            box = _steady_box(page, handle)
+            if box is None:
+                hits.append("no box")
+                continue
             x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            hit = page.evaluate(_HIT_JS, [x, y])
+            hits.append(hit)
+            if hit != "handle":  # something else (a toolbar, a tooltip) is on top of it
+                continue
             page.mouse.move(x, y)
             page.wait_for_timeout(100)
             page.mouse.down()
@@ -593,7 +625,8 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
         page.keyboard.press(key)
         after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT)
     if not after:
-        report.problems.append(f"{label}: {key} on its slider did not change the readout")
+        seen = f" (under the pointer: {', '.join(hits)})" if mouse else ""
+        report.problems.append(f"{label}: {key} on its slider did not change the readout{seen}")
         return
     report.sliders_moved.append(f"{label}: {before} -> {after}")
     # stop waiting early when the callback raised: its traceback is reported afterwards
