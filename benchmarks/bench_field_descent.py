@@ -99,7 +99,7 @@ def _bare_kernel(field: PotentialField) -> np.ndarray:
 
 
 def _clear_kernel_cache() -> None:
-    for name in ("_kernel_spectra", "_count_spectrum", "_kernel_floor"):
+    for name in ("_kernel_spectra", "_count_spectrum", "_dft_terms", "_kernel_floor"):
         cache = getattr(potential_module, name, None)
         if cache is not None:
             cache.cache_clear()
@@ -120,29 +120,41 @@ def _grid_against_bare(rows: list[Row], resolution_deg: float) -> None:
         "max": lambda: ndimage.distance_transform_edt(free, sampling=cs.step),
     }
     tool = {"sum": "one bare fftconvolve", "max": "one bare distance_transform_edt"}
+    # "sum" three ways: a new rho0 on every call (new kernels: what dragging the rho0 slider
+    # costs), every cache cleared before each call (nothing from an earlier call, not even
+    # the allocator's free memory), and the same field again (kernels cached: every other
+    # slider); "max" has no kernel to cache.
+    modes = {
+        "sum": [
+            ("a new rho0 each call", "new"),
+            ("caches cleared each call", "clear"),
+            ("same rho0 (kernels cached)", "warm"),
+        ],
+        "max": [("", "warm")],
+    }
     for aggregate in ("sum", "max"):
-        for cold in (True, False) if aggregate == "sum" else (True,):
+        for words, mode in modes[aggregate]:
+            rho0s = iter(sc.rho0 * (1.0 + 1e-4 * np.arange(1, 10_000)))
 
-            def build(aggregate=aggregate, cold=cold):
-                if cold:
+            def build(aggregate=aggregate, mode=mode, rho0s=rho0s):
+                if mode == "clear":
                     _clear_kernel_cache()
-                return PotentialField(
-                    cs, goal, sc.zeta, sc.eta, sc.rho0, aggregate=aggregate
-                ).grid()
+                rho0 = float(next(rho0s)) if mode == "new" else sc.rho0
+                return PotentialField(cs, goal, sc.zeta, sc.eta, rho0, aggregate=aggregate).grid()
 
             # timed in alternation with the bare call: the ratio is the median of the pairs'
-            t, t_bare, ratio = paired_ratio(build, bare[aggregate], repeat=15)
+            t, t_bare, ratio = paired_ratio(build, bare[aggregate], repeat=21)
             ok = "meets" if ratio <= 3 else "MISSES"
             label = f'PotentialField(...).grid() "{aggregate}", {n} x {n} ({resolution_deg:g} deg)'
-            if aggregate == "sum":
-                label += ", cold" if cold else ", warm (kernel FFTs cached)"
+            if words:
+                label += f", {words}"
             rows.append(
                 Row(
                     label,
                     t,
                     tool[aggregate],
                     t_bare,
-                    f"{ok} the 3x goal: {ratio:.2f}x the bare call (median of 15 alternating pairs)",
+                    f"{ok} the 3x goal: {ratio:.2f}x the bare call (median of 21 pairs)",
                 )
             )
 

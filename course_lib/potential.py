@@ -451,18 +451,21 @@ class PotentialField:
         n = cs.n
         r = self._kernel_radius()
         size = _fft_size(n, r)
-        # out[q] = sum_k occ[k] * K[q - k]: a linear convolution, padded to `size`; only the
-        # n x n centre of the result is transformed back. The three kernels (potential and
-        # the two force components) go through each transform together.
+        # out[q] = sum_k occ[k] * K[q - k]: a linear convolution, padded to `size`, with the
+        # kernels' origin at index 0 (negative offsets wrap to the end), so out[:n, :n] is
+        # the grid. The gain multiplies the source's spectrum once; each product is
+        # transformed back in place.
         src = sfft.fft(sfft.rfft(cs.occupied.astype(float), n=size, axis=1), n=size, axis=0)
+        src *= self.eta
 
-        def back(spectra: NDArray) -> NDArray:
-            rows = sfft.ifft(src * spectra, axis=-2)[..., r : r + n, :]
-            return sfft.irfft(rows, n=size, axis=-1)[..., r : r + n]
+        def back(product: NDArray) -> NDArray:
+            rows = sfft.ifft(product, axis=0, overwrite_x=True)[:n]
+            return sfft.irfft(rows, n=size, axis=1)[:, :n]
 
-        rep = back(_kernel_spectra(n, self.rho0, r, size))
-        rep *= self.eta
-        rep_pot, rep_fa, rep_fb = rep
+        k_pot, k_fa, k_fb = _kernel_spectra(n, self.rho0, r, size)
+        rep_pot = back(src * k_pot)
+        src_i = src * 1j  # the force kernels' spectra are imaginary: i * k_fa, i * k_fb
+        rep_fa, rep_fb = back(src_i * k_fa), back(src_i * k_fb)
         # FFT round-off leaves tiny values where no obstacle point is within rho0: clear
         # them. Every cell with an obstacle point within rho0 has a repulsive potential of
         # at least the kernel's smallest nonzero value, kmin; the round-off of an FFT
@@ -474,8 +477,9 @@ class PotentialField:
         if 0.5 * kmin > _ROUNDOFF_SAFETY * noise:
             far = rep_pot < 0.5 * kmin * self.eta
         else:
-            far = back(_count_spectrum(n, self.rho0, r, size)) < 0.5
-        np.copyto(rep, 0.0, where=far)
+            far = back(src * _count_spectrum(n, self.rho0, r, size)) < 0.5 * self.eta
+        for rep in (rep_pot, rep_fa, rep_fb):
+            np.copyto(rep, 0.0, where=far)
         return rep_pot, rep_fa, rep_fb
 
 
@@ -519,28 +523,49 @@ def _offset_tables(
     return kp.reshape(shape), kf[:, 0].reshape(shape), kf[:, 1].reshape(shape)
 
 
-@lru_cache(maxsize=16)
+@lru_cache(maxsize=4)
 def _kernel_spectra(n: int, rho0: float, r: int, size: int) -> NDArray:
-    """FFTs of the three ``"sum"`` kernels for ``eta = 1`` (potential, force a, force b),
-    zero-padded to ``size x size``: one ``(3, size, size // 2 + 1)`` array.
+    """Spectra of the three ``"sum"`` kernels for ``eta = 1``, origin at index 0, on a
+    ``size x size`` grid in ``rfft2`` layout: one real ``(3, size, size // 2 + 1)`` array.
 
-    Cached, since an explorer rebuilds fields with other gains or goals on the same grid.
+    The potential kernel is even in both offsets, so its spectrum is real; the force
+    kernels are odd in one offset, so theirs are imaginary: rows 1 and 2 are ``K / i``.
+    Each is a sum over the offsets ``0..r`` of one quadrant with cosines and sines (the
+    other quadrants by symmetry), two small matrix products instead of an FFT.
+
+    Cached (a few entries: each is about ``24 size**2`` bytes), since an explorer rebuilds
+    fields with other gains or goals on the same grid.
     """
-    kernels = np.stack(_offset_tables(TWO_PI / n, rho0, 1.0, r))
-    return _spectrum(kernels, size)
-
-
-@lru_cache(maxsize=16)
-def _count_spectrum(n: int, rho0: float, r: int, size: int) -> NDArray:
-    """FFT of the indicator of the offsets within rho0, zero-padded to ``size x size``."""
-    k = np.arange(-r, r + 1) * (TWO_PI / n)
-    return _spectrum((np.hypot(k[:, None], k[None, :]) < rho0).astype(float), size)
-
-
-def _spectrum(kernel: NDArray, size: int) -> NDArray:
-    out = sfft.fft(sfft.rfft(kernel, n=size, axis=-1), n=size, axis=-2)
+    kp, kfa, kfb = (t[r:, r:] for t in _offset_tables(TWO_PI / n, rho0, 1.0, r))
+    cos0, sin0, cos1, sin1 = _dft_terms(size, r)
+    out = np.stack([cos0 @ kp @ cos1.T, -(sin0 @ kfa @ cos1.T), -(cos0 @ kfb @ sin1.T)])
     out.flags.writeable = False  # private to this module, never handed out
     return out
+
+
+@lru_cache(maxsize=4)
+def _count_spectrum(n: int, rho0: float, r: int, size: int) -> NDArray:
+    """Spectrum (real, as :func:`_kernel_spectra`) of the indicator of the offsets within
+    rho0: convolved with the occupancy, it counts the obstacle points within rho0."""
+    k = np.arange(r + 1) * (TWO_PI / n)
+    cos0, _, cos1, _ = _dft_terms(size, r)
+    out = cos0 @ (np.hypot(k[:, None], k[None, :]) < rho0).astype(float) @ cos1.T
+    out.flags.writeable = False
+    return out
+
+
+@lru_cache(maxsize=4)
+def _dft_terms(size: int, r: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """``cos`` and ``sin`` of the DFT angles ``2 pi k h / size`` for offsets ``h = 0..r``:
+    all ``size`` frequencies (rows 0) and the ``size // 2 + 1`` of the real transform
+    (rows 1). Each column is weighted for the sum over ``+h`` and ``-h``: an even kernel
+    counts ``h > 0`` twice, an odd one has no ``h = 0`` term and its two halves add."""
+    h = np.arange(r + 1)
+    even = np.where(h == 0, 1.0, 2.0)
+    odd = np.where(h == 0, 0.0, 2.0)
+    angles = np.outer(np.arange(size) * (TWO_PI / size), h)
+    half = angles[: size // 2 + 1]
+    return np.cos(angles) * even, np.sin(angles) * odd, np.cos(half) * even, np.sin(half) * odd
 
 
 @lru_cache(maxsize=16)
