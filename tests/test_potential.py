@@ -291,6 +291,34 @@ def test_sum_grid_takes_nothing_from_the_opposite_border(n: int, rho0: float) ->
     np.testing.assert_allclose(force[~occ], f_ref, rtol=1e-9, atol=1e-9)
 
 
+@pytest.mark.parametrize(("n", "rho0"), [(12, 0.9), (36, 0.5), (90, 0.35), (10, 100.0)])
+def test_kernel_spectra_are_the_ffts_of_the_kernels(n: int, rho0: float) -> None:
+    # the sums of cosines and sines over one quadrant against numpy's FFT of the whole
+    # kernel, origin at index 0 (negative offsets wrapped to the end)
+    from course_lib import potential
+
+    r = min(math.ceil(rho0 / (2 * math.pi / n)), n - 1)
+    size = potential._fft_size(n, r)
+    tables = potential._offset_tables(2 * math.pi / n, rho0, 1.0, r)
+    k = np.arange(-r, r + 1) * (2 * math.pi / n)
+    count = (np.hypot(k[:, None], k[None, :]) < rho0).astype(float)
+    wrap = np.arange(-r, r + 1) % size
+    expected = []
+    for table in (*tables, count):
+        full = np.zeros((size, size))
+        full[np.ix_(wrap, wrap)] = table
+        expected.append(np.fft.rfft2(full))
+    got = potential._kernel_spectra(n, rho0, r, size)
+    scale = max(float(np.abs(e).max()) for e in expected[:3])
+    np.testing.assert_allclose(got[0], expected[0].real, atol=1e-12 * scale)
+    np.testing.assert_allclose(expected[0].imag, 0.0, atol=1e-12 * scale)
+    for row, e in zip(got[1:], expected[1:3], strict=True):
+        np.testing.assert_allclose(row, e.imag, atol=1e-12 * scale)  # stored as K / i
+        np.testing.assert_allclose(e.real, 0.0, atol=1e-12 * scale)
+    count_got = potential._count_spectrum(n, rho0, r, size)
+    np.testing.assert_allclose(count_got, expected[3].real, atol=1e-12 * count.sum())
+
+
 # ----------------------------------------------------------------------------- validation
 @pytest.fixture
 def cs() -> CSpace:
