@@ -677,3 +677,25 @@ def test_field_surface_is_the_field_over_its_cut(change):
     corners = (expect[:-1, :-1] + expect[1:, :-1] + expect[1:, 1:] + expect[:-1, 1:]) / 4
     np.testing.assert_allclose(np.asarray(w.surface.get_array()), corners.ravel())
     assert f"{top:.3g}" in w.message
+
+
+def test_wave_rgba_colours_every_cell_as_matplotlib_would():
+    # the wave-front explorer's one RGBA image against matplotlib's colouring of the two
+    # layers it replaces (a ListedColormap for obstacle/unreached, the wave map over 2..top)
+    import matplotlib
+    from matplotlib import colors
+
+    from course_lib import plotting as P
+    from course_lib.widgets.planners import _wave_rgba
+
+    cmap = matplotlib.colormaps["viridis"].with_extremes(bad=(0, 0, 0, 0))
+    rng = np.random.default_rng(5)
+    for top in (3, 10, 150, 2000):
+        grid = rng.integers(0, top + 1, size=(23, 17))
+        grid[0, 0], grid[0, 1] = top, 2
+        got = _wave_rgba(grid, top, cmap)
+        g = grid.T
+        want = cmap(colors.Normalize(2, top)(np.where(g >= 2, g, 2)), bytes=True)
+        solid = colors.ListedColormap([P.WAVE_UNREACHED_COLOR, P.WAVE_OBSTACLE_COLOR])
+        want[g < 2] = solid(g[g < 2], bytes=True)
+        np.testing.assert_array_equal(got, want)

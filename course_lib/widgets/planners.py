@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ipywidgets as W
 import numpy as np
+from matplotlib import colors
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -251,6 +252,33 @@ def _round_up(top: int) -> int:
     return int(10 * e)  # pragma: no cover - the loop ends at 10 * e >= top
 
 
+def _wave_rgba(grid: np.ndarray, top: int, cmap: colors.Colormap) -> np.ndarray:
+    """The wave-front map as one RGBA image, ``(n, n, 4)`` uint8, transposed for ``imshow``:
+    obstacles and unreached cells in their solid colours, waves ``2..top`` through ``cmap``
+    as matplotlib colours them with ``vmin=2, vmax=top``.
+
+    >>> import matplotlib
+    >>> rgba = _wave_rgba(np.array([[2, 1], [0, 5]]), 5, matplotlib.colormaps["viridis"])
+    >>> rgba.shape, rgba.dtype.name
+    ((2, 2, 4), 'uint8')
+    >>> bool((rgba[0, 0] == matplotlib.colormaps["viridis"](0.0, bytes=True)).all())
+    True
+    """
+    lut = cmap(np.arange(cmap.N), bytes=True)
+    g = np.asarray(grid).T
+    # matplotlib: x = (v - vmin) / (vmax - vmin), index floor(x * N), the top value in the last
+    index = np.clip(((g - 2) * (cmap.N / (top - 2))).astype(np.intp), 0, cmap.N - 1)
+    out = lut[index]
+    out[g == 1] = _OBSTACLE_RGBA
+    out[g == 0] = _UNREACHED_RGBA
+    return out
+
+
+# as matplotlib turns a colour into bytes (x 255, truncated)
+_OBSTACLE_RGBA = (255 * np.array(colors.to_rgba(P.WAVE_OBSTACLE_COLOR))).astype(np.uint8)
+_UNREACHED_RGBA = (255 * np.array(colors.to_rgba(P.WAVE_UNREACHED_COLOR))).astype(np.uint8)
+
+
 class _WavefrontExplorer(_PlannerExplorer):
     def __init__(self, scenario: scenarios.Scenario):
         extra = {
@@ -277,13 +305,14 @@ class _WavefrontExplorer(_PlannerExplorer):
             return
         self._shown = grid
         self.invalidate()
-        background, waves = P.wavefront_layers(grid)
-        self.bg_image.set_data(background)
-        self.wave_image.set_data(waves)
         top = _round_up(max(int(grid.max()), 3))
         if self.wave_image.get_clim() != (2, top):  # rare: the colour bar is redrawn
             self.wave_image.set_clim(2, top)
             self.invalidate(frame=True)
+        # one image of colours made here, the colour map's table looked up per cell: faster
+        # to draw than the two layers of values that matplotlib would colour per pixel
+        self.bg_image.set_visible(False)
+        self.wave_image.set_data(_wave_rgba(grid, top, self.wave_image.get_cmap()))
 
     def _compute(self) -> str:
         wrap = bool(self.value("wrap"))
