@@ -699,3 +699,14 @@ def test_wave_rgba_colours_every_cell_as_matplotlib_would():
         solid = colors.ListedColormap([P.WAVE_UNREACHED_COLOR, P.WAVE_OBSTACLE_COLOR])
         want[g < 2] = solid(g[g < 2], bytes=True)
         np.testing.assert_array_equal(got, want)
+
+
+def test_field_explorer_change_leaves_the_colour_bar_alone(monkeypatch):
+    # the contours have a Normalize of their own: a new contour set must not make the
+    # colour bar (fixed: 0 to 1, drawn once with the frame) recompute itself
+    w = widgets.field_explorer()
+    calls = []
+    monkeypatch.setattr(w.cbar, "update_normal", lambda *a, **k: calls.append(a))
+    w.controls["eta"].value = w.controls["eta"].value * 1.1
+    _healthy(w)
+    assert calls == []

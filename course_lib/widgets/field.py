@@ -156,9 +156,12 @@ class _FieldExplorer(Explorer):
         zc = rel[np.ix_(self.idx_contour, self.idx_contour)]
         levels = LEVELS[LEVELS > zc.min()]
         if len(levels):
+            # a Normalize of its own: sharing the colour bar's would make every new contour
+            # set recompute the colour bar (6 ms), which never changes
             cs = self.ax_c.contour(
-                self.a_c, self.b_c, zc.T, levels=levels, cmap=self.cmap, norm=self.norm
-            )
+                self.a_c, self.b_c, zc.T, levels=levels, cmap=self.cmap,
+                norm=colors.Normalize(self.norm.vmin, self.norm.vmax),
+            )  # fmt: skip
             self.contours = [cs]
             self.layer(cs)
         free = np.isfinite(u)
