@@ -706,7 +706,8 @@ def test_field_explorer_change_leaves_the_colour_bar_alone(monkeypatch):
     # colour bar (fixed: 0 to 1, drawn once with the frame) recompute itself
     w = widgets.field_explorer()
     calls = []
-    monkeypatch.setattr(w.cbar, "update_normal", lambda *a, **k: calls.append(a))
+    # update_normal is connected before this test can patch it; what it calls is looked up
+    monkeypatch.setattr(w.cbar, "_draw_all", lambda *a, **k: calls.append(a))
     w.controls["eta"].value = w.controls["eta"].value * 1.1
     _healthy(w)
     assert calls == []
