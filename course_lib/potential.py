@@ -191,6 +191,9 @@ class PotentialField:
         shape = q.shape[:-1]
         flat = q.reshape(-1, 2)
         m = len(flat)
+        if m == 1 and self.aggregate == "max":  # one point, as every step of a descent
+            pot1, fa, fb = self._evaluate_one_max(float(flat[0, 0]), float(flat[0, 1]))
+            return np.full(shape, pot1), np.array([fa, fb]).reshape(shape + (2,))
         d_goal = flat - self.goal
         pot = 0.5 * self.zeta * (d_goal[:, 0] * d_goal[:, 0] + d_goal[:, 1] * d_goal[:, 1])
         force = -self.zeta * d_goal
@@ -204,6 +207,45 @@ class PotentialField:
             pot[on_point] = np.inf
             force[on_point] = 0.0
         return pot.reshape(shape), force.reshape(shape + (2,))
+
+    def _evaluate_one_max(self, a: float, b: float) -> tuple[float, float, float]:
+        """:meth:`_evaluate` for one configuration with ``"max"``, in Python floats: the same
+        operations in the same order (so the same bits), without the arrays' overhead."""
+        zeta = self.zeta
+        da, db = a - float(self.goal[0]), b - float(self.goal[1])
+        pot = 0.5 * zeta * (da * da + db * db)
+        fa, fb = -zeta * da, -zeta * db
+        if not (self.eta > 0 and self._any_occupied):
+            return pot, fa, fb
+        # the pre-filter of _maybe_near
+        cs = self.cspace
+        n = cs.n
+        i = min(max(round(a / cs.step), 0), n - 1)
+        j = min(max(round(b / cs.step), 0), n - 1)
+        sa, sb = a - float(cs.alphas[i]), b - float(cs.betas[j])
+        bound = float(self._nearest_distance_grid()[i, j]) - math.sqrt(sa * sa + sb * sb)
+        if not bound < self.rho0 * (1 + 1e-9) + 1e-12:
+            return pot, fa, fb
+        tree = self._tree
+        assert tree is not None  # there are obstacle points (checked above)
+        dist, k = tree.query((a, b), k=1, distance_upper_bound=self.rho0)
+        if not math.isfinite(dist):
+            return pot, fa, fb
+        point = self.obstacle_points[k]
+        d0, d1 = a - float(point[0]), b - float(point[1])
+        # the terms of _terms, one offset
+        rho = math.sqrt(d0 * d0 + d1 * d1)
+        if rho == 0:
+            return math.inf, 0.0, 0.0
+        if rho < self.rho0:
+            gap = 1.0 / rho - 1.0 / self.rho0
+            coef = self.eta * gap / (rho * rho * rho)
+            return pot + 0.5 * self.eta * gap * gap, fa + coef * d0, fb + coef * d1
+        return pot, fa, fb
+
+    @property
+    def _any_occupied(self) -> bool:
+        return self._cached("any", lambda: bool(self.cspace.occupied.any()))
 
     def _terms(self, d: NDArray) -> tuple[NDArray, NDArray, NDArray]:
         """Repulsive potential, force and on-point flags of obstacle points at ``d = q - q_k``."""

@@ -319,6 +319,38 @@ def test_kernel_spectra_are_the_ffts_of_the_kernels(n: int, rho0: float) -> None
     np.testing.assert_allclose(count_got, expected[3].real, atol=1e-12 * count.sum())
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_one_configuration_gives_the_same_bits_as_a_batch(seed: int) -> None:
+    # "max" has a path of its own for one configuration (each step of a descent): it must
+    # agree to the bit with the arrays' path, which a batch of two or more takes
+    rng = np.random.default_rng(seed)
+    field = random_field(seed, "max")
+    pts = field.obstacle_points
+    q = np.concatenate(
+        [
+            rng.uniform(-0.5, 2 * np.pi + 0.5, size=(150, 2)),  # anywhere, off the grid too
+            pts[rng.integers(0, len(pts), size=10)],  # on an obstacle point: inf, no force
+            pts[rng.integers(0, len(pts), size=40)] + rng.normal(0, field.rho0, (40, 2)),
+        ]
+    )
+    batch_u, batch_f = field.potential_and_force(q)
+    for k, one in enumerate(q):
+        u, f = field.potential_and_force(one)
+        assert u.shape == () and f.shape == (2,)
+        np.testing.assert_array_equal(u, batch_u[k])
+        np.testing.assert_array_equal(f, batch_f[k])
+        np.testing.assert_array_equal(field.force(one[None]), batch_f[k][None])
+    for eta, occupied in ((0.0, True), (1.0, False)):
+        occ = field.cspace.occupied if occupied else np.zeros_like(field.cspace.occupied)
+        other = PotentialField(
+            CSpace.from_occupancy(occ), field.goal, 1.5, eta, field.rho0, aggregate="max"
+        )
+        u2, f2 = other.potential_and_force(q[:20])
+        for k in range(20):
+            np.testing.assert_array_equal(other.potential(q[k]), u2[k])
+            np.testing.assert_array_equal(other.force(q[k]), f2[k])
+
+
 # ----------------------------------------------------------------------------- validation
 @pytest.fixture
 def cs() -> CSpace:
