@@ -711,3 +711,10 @@ def test_field_explorer_change_leaves_the_colour_bar_alone(monkeypatch):
     w.controls["eta"].value = w.controls["eta"].value * 1.1
     _healthy(w)
     assert calls == []
+
+
+def test_the_sent_image_is_the_canvas_without_its_alpha():
+    w = widgets.arm_explorer()
+    w.draw()
+    rgba = np.asarray(w.fig.canvas.buffer_rgba())
+    np.testing.assert_array_equal(np.asarray(w._rgb()), rgba[..., :3])
