@@ -376,14 +376,18 @@ SWALLOWER = """
 MECHANISMS = [
     pytest.param("", id="default"),
     pytest.param("_sandbox._MONITORING = None", id="line-tracer"),
+    # a debugger or profiler holds the tool ids the harness would take: the line tracer
+    pytest.param(
+        "[sys.monitoring.use_tool_id(t, 'someone else') for t in (3, 4)]", id="tool-ids-taken"
+    ),
 ]
 
 
 @pytest.fixture(params=MECHANISMS)
 def swallower(request):
     """SWALLOWER, with the stopping mechanism of this parameter."""
-    if not request.param and getattr(sys, "monitoring", None) is None:
-        pytest.skip("the default is the line tracer on this Python")
+    if "_MONITORING" not in request.param and getattr(sys, "monitoring", None) is None:
+        pytest.skip("no sys.monitoring on this Python: the line tracer is the default")
     return SWALLOWER.replace("{mechanism}", request.param)
 
 

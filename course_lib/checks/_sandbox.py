@@ -112,6 +112,12 @@ def _claim_tool() -> int | None:
     return _lines_tool
 
 
+def _monitoring_ready() -> bool:
+    """Whether :func:`_lines_raise` can use ``sys.monitoring`` (there, and a tool id free)."""
+    with _lines_lock:
+        return _claim_tool() is not None
+
+
 def _lines_raise(on: bool) -> bool:
     """Make every line of every stopping student's call raise (``on``), or stop that; False
     when ``sys.monitoring`` is not there to do it."""
@@ -272,7 +278,7 @@ class _Watchdog:
             self.previous[signal.SIGALRM] = signal.signal(signal.SIGALRM, self._on_alarm)
             signal.setitimer(signal.ITIMER_REAL, self.seconds)
         else:
-            if _MONITORING is None:
+            if not _monitoring_ready():  # the line tracer, which needs tracing on here
                 sys.settrace(_new_frame_tracer)  # so that frames can be made to stop later
             self.watcher = threading.Thread(target=self._watch, daemon=True)
             self.watcher.start()
