@@ -435,11 +435,9 @@ class Explorer(W.VBox):
 
     def _rgb(self) -> PIL.Image.Image:
         canvas = self.fig.canvas
-        # opaque figure: RGB, a smaller image, faster to encode and to send; read straight
-        # from the RGBA buffer, the alpha skipped ("RGBX"), in one pass
-        return PIL.Image.frombytes(
-            "RGB", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBX", 0, 1
-        )
+        return PIL.Image.frombuffer(
+            "RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1
+        ).convert("RGB")  # opaque figure: a smaller image, faster to encode and to send
 
     def png(self) -> bytes:
         """The figure as it is now, as PNG bytes (after :meth:`draw`): lossless, for tests
