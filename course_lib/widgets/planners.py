@@ -266,7 +266,7 @@ def _wave_rgba(grid: np.ndarray, top: int, cmap: colors.Colormap) -> np.ndarray:
     """
     lut = cmap(np.arange(cmap.N), bytes=True)
     g = np.asarray(grid).T
-    # matplotlib: x = (v - vmin) / (vmax - vmin), index floor(x * N), the top value in the last
+    # as matplotlib: x = (v - vmin) / (vmax - vmin), entry floor(x * N), v = vmax the last
     index = np.clip(((g - 2) * (cmap.N / (top - 2))).astype(np.intp), 0, cmap.N - 1)
     out = lut[index]
     out[g == 1] = _OBSTACLE_RGBA
@@ -298,6 +298,7 @@ class _WavefrontExplorer(_PlannerExplorer):
         grid = np.where(self.cs.occupied, 1, 0)
         drawn = P.draw_wavefront(grid, self.cs, ax=self.ax_cs)
         self.bg_image, self.wave_image, self.cbar_ax = drawn[:3]
+        self.bg_image.set_visible(False)  # the wave image colours every cell (_show_grid)
         self.ax_cs.set_title("C-space: wave-front", pad=24)
 
     def _show_grid(self, grid: np.ndarray) -> None:
@@ -311,7 +312,6 @@ class _WavefrontExplorer(_PlannerExplorer):
             self.invalidate(frame=True)
         # one image of colours made here, the colour map's table looked up per cell: faster
         # to draw than the two layers of values that matplotlib would colour per pixel
-        self.bg_image.set_visible(False)
         self.wave_image.set_data(_wave_rgba(grid, top, self.wave_image.get_cmap()))
 
     def _compute(self) -> str:
