@@ -10,10 +10,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from ipywidgets import FloatSlider as W_FloatSlider  # noqa: E402
-from matplotlib.artist import Artist  # noqa: E402
+from matplotlib import colors  # noqa: E402
 
 from course_lib import Arm, Circle, build_cspace, scenarios, widgets  # noqa: E402
+from course_lib import plotting as P  # noqa: E402
 from course_lib.wavefront import wavefront  # noqa: E402
+from course_lib.widgets.field import LEVELS  # noqa: E402
 
 SC = scenarios.DEFAULT
 
@@ -244,13 +246,16 @@ def test_field_explorer_redraws_layers_in_place():
     w = widgets.field_explorer()
     fig = w.fig
     n_axes = len(fig.axes)
-    first = w.contours
+    artists = len(w.ax_c.get_children())
+    first = [p.vertices.copy() for p in w.contours.get_paths()]
     w.controls["eta"].value = w.controls["eta"].value * 2
     _healthy(w)
-    assert w.contours is not first
-    # the old layer was removed (on matplotlib 3.7 a ContourSet is its collections)
-    parts = [first[0]] if isinstance(first[0], Artist) else first[0].collections
-    assert parts and all(p.axes is None for p in parts)
+    # the contours' paths are replaced in their one collection; nothing is added
+    assert w.contours.axes is w.ax_c
+    assert len(w.ax_c.get_children()) == artists
+    now = [p.vertices for p in w.contours.get_paths()]
+    assert len(now) == len(first)
+    assert any(a.shape != b.shape or not np.array_equal(a, b) for a, b in zip(now, first))
     assert len(w.ax3.collections) == 1  # one surface, not one per change
     assert len(fig.axes) == n_axes  # no new colour bar per change
     w.controls["aggregate"].value = "sum"
@@ -699,6 +704,43 @@ def test_wave_rgba_colours_every_cell_as_matplotlib_would():
         solid = colors.ListedColormap([P.WAVE_UNREACHED_COLOR, P.WAVE_OBSTACLE_COLOR])
         want[g < 2] = solid(g[g < 2], bytes=True)
         np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("change", [{}, {"eta": 3.0}, {"aggregate": "sum", "rho0_deg": 30.0}])
+def test_field_explorer_contours_are_those_of_axes_contour(change):
+    # the explorer traces its contours itself (one collection updated in place); drawn, they
+    # must be Axes.contour's: the same paths, colours and widths, the same pixels
+    w = widgets.field_explorer()
+    w.set_values(**change)
+    _healthy(w)
+    task = w.scenario.with_(
+        zeta=w.value("zeta"),
+        eta=w.value("eta"),
+        rho0=np.radians(w.value("rho0_deg")),
+        aggregate=w.value("aggregate"),
+    )
+    z, top = P.clip_potential(w.potential(task))  # (checked against task.field elsewhere)
+    zc = (z / top)[np.ix_(w.idx_contour, w.idx_contour)]
+    levels = LEVELS[LEVELS > zc.min()]
+    assert len(levels) > 3
+    np.testing.assert_array_equal(w.contour_levels, levels)
+    w.draw()
+    ours = np.asarray(w.fig.canvas.buffer_rgba()).copy()
+    ref = w.ax_c.contour(
+        w.a_c, w.b_c, zc.T, levels=levels, cmap="viridis", norm=colors.Normalize(0, 1)
+    )
+    for got, want in zip(w.contours.get_paths(), ref.get_paths(), strict=True):
+        np.testing.assert_array_equal(got.vertices, want.vertices)
+        np.testing.assert_array_equal(got.codes, want.codes)
+    np.testing.assert_array_equal(w.contours.get_edgecolor(), ref.get_edgecolor())
+    np.testing.assert_array_equal(
+        np.broadcast_to(w.contours.get_linewidth(), len(levels)), ref.get_linewidth()
+    )
+    w.contours.set_visible(False)
+    w.layer(ref)
+    w.invalidate()
+    w.draw()
+    np.testing.assert_array_equal(np.asarray(w.fig.canvas.buffer_rgba()), ours)
 
 
 def test_field_explorer_change_leaves_the_colour_bar_alone(monkeypatch):

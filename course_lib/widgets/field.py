@@ -4,19 +4,24 @@ contours, as the gains, the range of influence and the aggregation change.
 Both plots show the potential divided by the plot's cut (the 90th percentile of the free
 cells' values, as :func:`course_lib.plotting.clip_potential`), so the 3-D frame, its ticks
 and the colour bar stay fixed and are drawn once; the status line gives the cut. The
-surface is one collection whose polygons are replaced in place on each change."""
+surface is one collection whose polygons are replaced in place on each change, and the
+contours another, one path per level, traced by contourpy (as ``Axes.contour`` traces them,
+without building a new contour set on every change)."""
 
 from __future__ import annotations
 
+import contourpy
+import matplotlib
 import numpy as np
 from matplotlib import colors
-from matplotlib.artist import Artist
 from matplotlib.cm import ScalarMappable
+from matplotlib.collections import PathCollection
+from matplotlib.path import Path
 
 from .. import plotting as P
 from .. import scenarios
 from ..kinematics import UnreachableError
-from ._base import Explorer, Problem, _new_figure, _remove, _slider, _toggle
+from ._base import Explorer, Problem, _new_figure, _slider, _toggle
 
 __all__ = ["field_explorer"]
 
@@ -36,6 +41,26 @@ def _rho0(rho0_deg: float) -> float:
     if not rho0_deg > 0:
         raise Problem("rho0 must be positive: it is the distance within which obstacles repel.")
     return float(np.radians(rho0_deg))
+
+
+def _contour_paths(x: np.ndarray, y: np.ndarray, z: np.ndarray, levels: np.ndarray) -> list[Path]:
+    """One path per level of the contours of ``z`` (shape ``(len(y), len(x))``), the paths
+    :meth:`~matplotlib.axes.Axes.contour` draws: the same tracer (matplotlib's default
+    algorithm and corner mask), every line of a level in one path."""
+    gen = contourpy.contour_generator(
+        x, y, z,
+        name=matplotlib.rcParams["contour.algorithm"],
+        corner_mask=matplotlib.rcParams["contour.corner_mask"],
+        line_type=contourpy.LineType.SeparateCode,
+    )  # fmt: skip
+    paths = []
+    for level in levels:
+        points, codes = gen.lines(level)
+        if points:
+            paths.append(Path(np.concatenate(points), np.concatenate(codes)))
+        else:
+            paths.append(Path(np.empty((0, 2))))
+    return paths
 
 
 def _quads(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -72,7 +97,13 @@ class _FieldExplorer(Explorer):
         self.ax_c.set(xlim=(lo, hi), ylim=(lo, hi), aspect="equal")
         self.ax_c.set(xlabel=P.ALPHA_LABEL, ylabel=P.BETA_LABEL)
         self.ax_c.set(xticks=[0, 90, 180, 270, 360], yticks=[0, 90, 180, 270, 360])
-        self.contours: list[Artist] = []
+        # every level's contour lines, one path each, replaced in place (zorder and width of
+        # Axes.contour's lines)
+        self.contours = PathCollection(
+            [], facecolors="none", zorder=2, linewidths=matplotlib.rcParams["lines.linewidth"]
+        )
+        self.ax_c.add_collection(self.contours, autolim=False)
+        self.contour_levels = LEVELS[:0]
         self._units: dict[tuple, tuple] = {}
         (self.goal_marker,) = self.ax_c.plot(
             [], [], "*", color=P.GOAL_COLOR, markeredgecolor="w", markersize=14, zorder=5
@@ -100,7 +131,7 @@ class _FieldExplorer(Explorer):
         columns = [["zeta", "eta", "rho0_deg"], ["aggregate"]]
         super().__init__(controls, fig, columns=columns, dynamic=[self.goal_marker])
         self.lay_out()
-        self.layer(self.surface)
+        self.layer(self.surface, self.contours)
         self.update()
 
     def potential(self, task: scenarios.Scenario) -> np.ndarray:
@@ -122,15 +153,10 @@ class _FieldExplorer(Explorer):
         u[blocked] = np.inf
         return u
 
-    def _clear(self) -> None:
-        self.forget(*self.contours)
-        for c in self.contours:
-            _remove(c)
-        self.contours = []
-        self.invalidate()
-
     def _compute(self) -> str:
-        self._clear()
+        self.invalidate()
+        self.contours.set_paths([])
+        self.contour_levels = LEVELS[:0]
         if self.goal is None:
             self.surface.set_visible(False)
             x, y = self.scenario.goal
@@ -155,15 +181,9 @@ class _FieldExplorer(Explorer):
         self.surface.set_visible(True)
         zc = rel[np.ix_(self.idx_contour, self.idx_contour)]
         levels = LEVELS[LEVELS > zc.min()]
-        if len(levels):
-            # a Normalize of its own: sharing the colour bar's would make every new contour
-            # set recompute the colour bar (6 ms), which never changes
-            cs = self.ax_c.contour(
-                self.a_c, self.b_c, zc.T, levels=levels, cmap=self.cmap,
-                norm=colors.Normalize(self.norm.vmin, self.norm.vmax),
-            )  # fmt: skip
-            self.contours = [cs]
-            self.layer(cs)
+        self.contours.set_paths(_contour_paths(self.a_c, self.b_c, zc.T, levels))
+        self.contours.set_edgecolor(self.cbar.cmap(self.norm(levels)))
+        self.contour_levels = levels
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
         return (
