@@ -218,6 +218,8 @@ def _descend(
         f"{window + 1 if progress else 0:,} positions, {pieces} swept pieces per step)",
         8 * k * (2 * (window + 1) * progress + 8 * pieces + 12),
     )
+    if k == 1 and record:  # one descent, as gradient_descent: the same steps in floats
+        return _descend_one(field, starts, opts, progress)
     q = starts.copy()
     status = np.full(k, "", dtype="<U14")
     iterations = np.zeros(k, dtype=np.intp)
@@ -270,6 +272,85 @@ def _descend(
         active = active[~(hit | arrived | slow)]
     status[active] = "max_iterations"
     return status, q, iterations, None if trail is None else trail.array()
+
+
+def _descend_one(
+    field: PotentialField, starts: NDArray[np.float64], opts: DescentOptions, progress: bool
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """:func:`_descend` for one recorded start, in Python floats: the same operations in the
+    same order, so the same bits, without the per-step overhead of arrays of one row (the
+    descent explorer redraws a whole descent for every change of a slider)."""
+    cs = field.cspace
+    occ, n, h = cs.occupied, cs.n, cs.step
+    ga, gb = float(field.goal[0]), float(field.goal[1])
+    step, tol, window = opts.step, opts.tol, opts.window
+    threshold = opts.min_progress * window * step
+    if field.aggregate == "max":
+        one = field._evaluate_one_max
+
+        def force(a: float, b: float) -> tuple[float, float]:
+            _, fa, fb = one(a, b)
+            return fa, fb
+    else:
+
+        def force(a: float, b: float) -> tuple[float, float]:
+            f = field.force(np.array([[a, b]]))
+            return float(f[0, 0]), float(f[0, 1])
+
+    a, b = float(starts[0, 0]), float(starts[0, 1])
+    trail = _Trail(starts[0])
+    history = [(a, b)] * (window + 1) if progress else []
+    status, iterations = "max_iterations", 0
+    da, db = a - ga, b - gb
+    if math.sqrt(da * da + db * db) <= tol:
+        status = "reached"
+    else:
+        for t in range(1, opts.max_iters + 1):
+            fa, fb = force(a, b)
+            norm = math.sqrt(fa * fa + fb * fb)
+            if not norm > 0 or not math.isfinite(norm):
+                status = "local_minimum"
+                break
+            scale = step / norm
+            na, nb = a + scale * fa, b + scale * fb
+            # _occupied_at and _step_crosses of the batch, one row
+            hit = bool(occ[round((na % TWO_PI) / h) % n, round((nb % TWO_PI) / h) % n])
+            ia, ib, ja, jb = round(a / h), round(b / h), round(na / h), round(nb / h)
+            d0, d1 = abs(ja - ia), abs(jb - ib)
+            if (
+                d0 > 1
+                or d1 > 1
+                or (d0 == 1 and d1 == 1 and (occ[ja % n, ib % n] or occ[ia % n, jb % n]))
+            ):
+                crossed, inside = _swept_hits(cs, np.array([[a, b]]), np.array([[na, nb]]))
+                if crossed[0]:
+                    if not hit:  # the step's end is free but it passed an occupied cell
+                        na, nb = float(inside[0, 0]), float(inside[0, 1])
+                    hit = True
+            a, b = na, nb
+            iterations = t
+            if progress:
+                history[t % (window + 1)] = (a, b)
+            trail.append((a, b))
+            da, db = a - ga, b - gb
+            if hit:
+                status = "collision"
+                break
+            if math.sqrt(da * da + db * db) <= tol:
+                status = "reached"
+                break
+            if progress and t >= window:
+                ba, bb = history[(t - window) % (window + 1)]
+                ma, mb = a - ba, b - bb
+                if math.sqrt(ma * ma + mb * mb) < threshold:
+                    status = "local_minimum"
+                    break
+    return (
+        np.array([status], dtype="<U14"),
+        np.array([[a, b]]),
+        np.array([iterations], dtype=np.intp),
+        trail.array(),
+    )
 
 
 class _Trail:

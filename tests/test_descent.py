@@ -430,3 +430,72 @@ def test_swept_cells_against_dense_sampling(seed: int, cells: float) -> None:
             first = p[k] + s[0, np.argmax(dense[k]), 0] * (q[k] - p[k])
             same = [int(c) for c in cs.cell_of(inside[k])] == [int(c) for c in cs.cell_of(first)]
             assert same or t < s[0, np.argmax(dense[k]), 0]  # or a clip too thin to sample
+
+
+# ------------------------------------------------ one descent in floats, against the batch
+def _batch_trail(field: PotentialField, start, opts):
+    """The batch loop's own record of a descent: the start twice (so not the one-start
+    path), the first row's trail, status, iterations and end."""
+    from course_lib.descent import _descend
+
+    starts = np.array([start, start], dtype=float)
+    status, final, iterations, trail = _descend(field, starts, opts, record=True)
+    return str(status[0]), final[0], int(iterations[0]), trail
+
+
+def _one(field: PotentialField, start, opts):
+    from course_lib.descent import _descend
+
+    status, final, iterations, trail = _descend(field, np.array([start], float), opts, True)
+    return str(status[0]), final[0], int(iterations[0]), trail
+
+
+def _assert_same(field, start, opts) -> str:
+    got, want = _one(field, start, opts), _batch_trail(field, start, opts)
+    assert got[0] == want[0] and got[2] == want[2]
+    np.testing.assert_array_equal(got[1], want[1])  # to the bit
+    np.testing.assert_array_equal(got[3], want[3])
+    return got[0]
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    cells=st.sampled_from([0.3, 0.9, 1.4, 2.5, 4.0]),
+    window=st.sampled_from([1, 5, DEFAULT_WINDOW, 10**6]),
+    max_iters=st.sampled_from([0, 7, 600]),
+)
+def test_one_descent_in_floats_is_the_batch_loop_to_the_bit(seed, cells, window, max_iters):
+    # steps up to 4 cells long take the swept-cells test; 'sum' and 'max' both appear
+    from course_lib.descent import DescentOptions
+
+    field, start, _ = random_setup(seed)
+    opts = DescentOptions(cells * field.cspace.step, max_iters=max_iters, window=window)
+    _assert_same(field, start, opts)
+
+
+def test_one_descent_in_floats_meets_every_status_and_the_course_set_ups():
+    from course_lib import scenarios
+    from course_lib.descent import DescentOptions
+
+    seen = set()
+    for s in (scenarios.DEFAULT, scenarios.LOCAL_MINIMUM):
+        cs = s.cspace()
+        for sc in (s, s.with_(aggregate="sum"), s.with_(eta=0.0)):
+            field = sc.field(cs)
+            opts = DescentOptions(sc.step, max_iters=400)
+            seen.add(_assert_same(field, sc.start_q(), opts))
+    # a start within tol, a zero force, and too few steps
+    cs = wall_grid()
+    field = PotentialField(cs, goal=(5.5, 3.1), zeta=1.0, eta=0.05, rho0=0.6)
+    for start, opts in (
+        ((5.5, 3.12), DescentOptions(0.05)),
+        ((0.3, 6.0), DescentOptions(0.05, max_iters=80)),
+        ((2.0, 3.1), DescentOptions(0.05)),
+    ):
+        seen.add(_assert_same(field, start, opts))
+    flat = PotentialField(
+        CSpace.from_occupancy(np.zeros((8, 8), bool)), (1.0, 1.0), zeta=0.0, eta=0.0, rho0=1.0
+    )
+    seen.add(_assert_same(flat, (3.0, 3.0), DescentOptions(0.1)))
+    assert seen == set(STATUSES)
