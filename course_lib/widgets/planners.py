@@ -332,7 +332,8 @@ class _WavefrontExplorer(_PlannerExplorer):
             self._waves[key] = grid
         self._show_grid(grid)
         start = self._end("start")
-        result = wavefront_path(self.cs, start, goal, wrap=wrap, corner_cutting=cc)
+        # the labels just shown: the walk needs no second wave
+        result = wavefront_path(self.cs, start, goal, wrap=wrap, corner_cutting=cc, labels=grid)
         self.result = result
         if not result.reached:
             hint = "" if wrap else " (try wrap: the joint angles are periodic)"
