@@ -760,3 +760,56 @@ def test_the_sent_image_is_the_canvas_without_its_alpha():
     w.draw()
     rgba = np.asarray(w.fig.canvas.buffer_rgba())
     np.testing.assert_array_equal(np.asarray(w._rgb()), rgba[..., :3])
+
+
+# ------------------------------------------------ images painted straight into the canvas
+def _pixels_both_ways(w: widgets.Explorer) -> tuple[np.ndarray, np.ndarray]:
+    """The canvas drawn as the explorer draws it, and with every layer left to matplotlib."""
+    w.invalidate()
+    w.draw()
+    fast = np.asarray(w.fig.canvas.buffer_rgba()).copy()
+    paint = w._paint
+    w._paint = lambda image: False
+    try:
+        w.invalidate()
+        w.draw()
+        slow = np.asarray(w.fig.canvas.buffer_rgba()).copy()
+    finally:
+        w._paint = paint
+    return fast, slow
+
+
+def test_cspace_image_painted_is_matplotlibs_at_every_resolution():
+    w = widgets.cspace_explorer()
+    options = [v for _, v in w.controls["resolution_deg"].options]
+    assert len(options) >= 3
+    for res in options:
+        w.controls["resolution_deg"].value = res
+        w.controls["radius"].value = w.controls["radius"].value + 1.0
+        _healthy(w)
+        fast, slow = _pixels_both_ways(w)
+        assert all(m is not None for m in w._image_maps.values())  # it was painted
+        np.testing.assert_array_equal(fast, slow, err_msg=f"at {res} deg")
+
+
+@pytest.mark.parametrize("wrap", [False, True])
+def test_wave_image_painted_is_matplotlibs(wrap):
+    w = widgets.wavefront_explorer()
+    w.set_values(wrap=wrap, goal_x=w.value("goal_x") - 6.0)
+    _healthy(w)
+    fast, slow = _pixels_both_ways(w)
+    assert w._image_maps and all(m is not None for m in w._image_maps.values())
+    np.testing.assert_array_equal(fast, slow)
+
+
+def test_an_image_that_is_not_opaque_is_left_to_matplotlib():
+    w = widgets.cspace_explorer()
+    translucent = w.rgba(w.cs).copy()
+    translucent[0, 0, 3] = 128  # one translucent cell: matplotlib must blend it
+    w.image.set_data(translucent)
+    assert not w._paint(w.image)
+    w.image.set_data(w.rgba(w.cs))
+    w.image.set_alpha(0.5)
+    assert not w._paint(w.image)
+    w.image.set_alpha(None)
+    assert w._paint(w.image)

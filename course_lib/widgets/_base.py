@@ -17,6 +17,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.image import AxesImage
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 #: Figure resolution of the explorers (dots per inch); lower renders faster.
@@ -212,6 +213,7 @@ class Explorer(W.VBox):
         self._layers: list[Artist] = []
         self._frame = None
         self._layer_cache = None
+        self._image_maps: dict[tuple, tuple | None] = {}
         self._hold = 0
         self._pending = False
         self._dragging = False
@@ -400,12 +402,14 @@ class Explorer(W.VBox):
                 self.fig.set_layout_engine("none")
             self._frame = canvas.copy_from_bbox(self.fig.bbox)
             self._layer_cache = None
+            self._image_maps.clear()
         if self._layer_cache is None:
             canvas.restore_region(self._frame)
             if self._layers:
                 axes = []
                 for a in self._layers:
-                    _draw_layer(self.fig, a)
+                    if not (isinstance(a, AxesImage) and a.get_visible() and self._paint(a)):
+                        _draw_layer(self.fig, a)
                     ax = getattr(a, "axes", None)
                     if not isinstance(a, Axes) and ax is not None and ax not in axes:
                         axes.append(ax)
@@ -420,6 +424,78 @@ class Explorer(W.VBox):
         for a in self._dynamic:
             if a.get_visible():
                 self.fig.draw_artist(a)
+
+    def _paint(self, image: AxesImage) -> bool:
+        """Draw an opaque RGBA image layer with nearest-neighbour sampling straight into the
+        canvas: each pixel takes its cell's colour through a map that matplotlib itself made
+        (see :meth:`_pixel_map`), so the pixels are matplotlib's, without its resampling
+        and colour handling on every change. False, drawing nothing, for any other image."""
+        data = image.get_array()
+        if np.ma.isMaskedArray(data):  # matplotlib keeps even an RGBA array as one
+            data = None if np.ma.getmask(data).any() else np.ma.getdata(data)
+        if (
+            image.get_interpolation() != "nearest"
+            or image.get_alpha() is not None
+            or not isinstance(data, np.ndarray)
+            or data.dtype != np.uint8
+            or data.ndim != 3
+            or data.shape[2] != 4
+            or not (data[..., 3] == 255).all()
+        ):
+            return False
+        ax = image.axes
+        key = (
+            id(image), data.shape, tuple(image.get_extent()), image.origin,
+            ax.bbox.bounds, ax.get_xlim(), ax.get_ylim(),
+        )  # fmt: skip
+        if key not in self._image_maps:
+            if len(self._image_maps) > 8:
+                self._image_maps.clear()
+            self._image_maps[key] = self._pixel_map(image, data)
+        found = self._image_maps[key]
+        if found is None:
+            return False
+        (y0, y1, x0, x1), cells = found
+        buf = np.asarray(self.fig.canvas.buffer_rgba())
+        buf[y0:y1, x0:x1] = data.reshape(-1, 4)[cells]
+        return True
+
+    def _pixel_map(self, image: AxesImage, data: np.ndarray) -> tuple | None:
+        """Which cell of ``data`` each canvas pixel shows: matplotlib draws, on a transparent
+        canvas, a probe image in which every cell's colour is its own index, and the map is
+        read back from the pixels. ``((y0, y1, x0, x1), cells)``, ``cells[r, c]`` the flat
+        cell index of pixel ``(y0 + r, x0 + c)``; None unless the drawn pixels form one
+        fully covered rectangle of valid indices (then :meth:`_paint` leaves the image to
+        matplotlib)."""
+        rows, cols = data.shape[:2]
+        if rows * cols >= 1 << 24:
+            return None
+        k = np.arange(rows * cols, dtype=np.uint32).reshape(rows, cols)
+        probe = np.empty((rows, cols, 4), dtype=np.uint8)
+        for channel in range(3):
+            probe[..., channel] = (k >> (8 * channel)) & 255
+        probe[..., 3] = 255
+        buf = np.asarray(self.fig.canvas.buffer_rgba())
+        saved = buf.copy()
+        try:
+            buf[...] = 0
+            image.set_data(probe)
+            self.fig.draw_artist(image)
+            drawn = buf.copy()
+        finally:
+            image.set_data(data)
+            buf[...] = saved
+        ys, xs = np.nonzero(drawn[..., 3])
+        if ys.size == 0:
+            return None
+        y0, y1, x0, x1 = int(ys.min()), int(ys.max()) + 1, int(xs.min()), int(xs.max()) + 1
+        box = drawn[y0:y1, x0:x1].astype(np.intp)
+        if not (box[..., 3] == 255).all():
+            return None
+        cells = box[..., 0] | (box[..., 1] << 8) | (box[..., 2] << 16)
+        if cells.max() >= rows * cols:
+            return None
+        return (y0, y1, x0, x1), cells
 
     def lay_out(self) -> None:
         """Lay the figure out now (constrained layout), then fix the positions.
