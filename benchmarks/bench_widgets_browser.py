@@ -28,7 +28,6 @@ from __future__ import annotations
 import json
 import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +42,7 @@ CHANGES = 24
 FLOOR_MARGIN_S = 0.050
 KERNEL_GOAL_S = 0.030
 LOG = "bench_kernel.jsonl"
+PHASES = ("compute", "draw", "encode")
 
 _SETUP = f"""\
 import json, time
@@ -57,11 +57,28 @@ LOG = open({LOG!r}, "a", buffering=1)
 
 def timed(w, name):
     update = w.update
+    phases = {{}}
+
+    def clocked(phase, f):
+        def run(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                phases[phase] = phases.get(phase, 0.0) + time.perf_counter() - t0
+
+        return run
+
+    w._compute = clocked("compute", w._compute)
+    w.draw = clocked("draw", w.draw)
+    w.encoded = clocked("encode", w.encoded)
 
     def timed_update(*args, **kwargs):
+        phases.clear()
         t0 = time.perf_counter()
         update(*args, **kwargs)
-        LOG.write(json.dumps({{"name": name, "s": time.perf_counter() - t0}}) + "\\n")
+        rec = {{"name": name, "s": time.perf_counter() - t0, **phases}}
+        LOG.write(json.dumps(rec) + "\\n")
 
     w.update = timed_update
     return w
@@ -131,6 +148,19 @@ _WATCH_JS = """([index]) => {
 }"""
 
 
+# In the page: resolves true once change ``n`` has been painted, false after ``ms``.
+_WAIT_JS = """([n, ms]) => new Promise(resolve => {
+  const rec = window.__bench;
+  const start = performance.now();
+  const tick = () => {
+    if (rec.times.length > n) resolve(true);
+    else if (performance.now() - start > ms) resolve(false);
+    else setTimeout(tick, 10);
+  };
+  tick();
+})"""
+
+
 def _notebook() -> dict:
     cells = [{"cell_type": "code", "source": _SETUP, "metadata": {}, "outputs": []}]
     for name, build, _, _ in EXPLORERS:
@@ -167,23 +197,23 @@ def _measure(page, index: int, description: str, changes: int) -> tuple[list[flo
         at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
         n = page.evaluate("() => window.__bench.times.length")
         page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
-        deadline = time.monotonic() + 15
-        while page.evaluate("() => window.__bench.times.length") == n:
-            if time.monotonic() > deadline:
-                missed += 1
-                page.evaluate("() => { window.__bench.t0 = null; }")
-                break
-            page.wait_for_timeout(5)
+        # wait inside the page (no round trip to it every few ms: the waiting must not load
+        # the two cores that the kernel, the server and the browser share)
+        if not page.evaluate(_WAIT_JS, [n, 15000]):
+            missed += 1
+            page.evaluate("() => { window.__bench.t0 = null; }")
         page.wait_for_timeout(60)  # let the kernel finish the change before the next
     return [t / 1e3 for t in page.evaluate("() => window.__bench.times")], missed
 
 
-def _kernel_times(path: Path) -> dict[str, list[float]]:
+def _kernel_times(path: Path, phase: str = "s") -> dict[str, list[float]]:
+    """Per explorer, the kernel's time of every update (``phase="s"``), or of one of its
+    phases (``"compute"``, ``"draw"``, ``"encode"``; what is left is sending the image)."""
     out: dict[str, list[float]] = {}
     if path.exists():
         for line in path.read_text().splitlines():
             rec = json.loads(line)
-            out.setdefault(rec["name"], []).append(rec["s"])
+            out.setdefault(rec["name"], []).append(rec.get(phase, 0.0))
     return out
 
 
@@ -209,12 +239,14 @@ def measure(changes: int = CHANGES) -> list[dict]:
             paint, missed = _measure(page, k + 1, description, changes)
             page.wait_for_timeout(300)
             kernel = _kernel_times(log).get(name, [])[before:]
+            phases = {p: _kernel_times(log, p).get(name, [])[before:] for p in PHASES}
             results.append(
                 {
                     "name": name,
                     "label": label,
                     "paint": paint,
                     "kernel": kernel,
+                    "phases": phases,
                     "missed": missed,
                 }
             )
@@ -248,6 +280,23 @@ def table(results: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def phase_table(results: list[dict]) -> str:
+    """Where the kernel's time goes: p50 of each phase of an update, and of the whole."""
+    lines = [
+        "| explorer: slider | compute | draw | encode | the rest (status, send) | kernel |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for r in results:
+        parts = [_p(r["phases"][p], 50) * 1e3 for p in PHASES]
+        rest = [k - sum(v) for k, v in zip(r["kernel"], zip(*(r["phases"][p] for p in PHASES)))]
+        cells = " | ".join(f"{x:.1f}" for x in parts)
+        lines.append(
+            f"| {r['label']} | {cells} | {_p(rest, 50) * 1e3:.1f} "
+            f"| {_p(r['kernel'], 50) * 1e3:.1f} |"
+        )
+    return "\n".join(lines)
+
+
 def run() -> tuple[str, list[Row]]:
     title = "Explorers in Chromium: key press to painted figure (p50), floor in the same run"
     try:
@@ -255,6 +304,8 @@ def run() -> tuple[str, list[Row]]:
     except (RuntimeError, ImportError) as exc:
         return f"{title}: not run ({exc})", []
     print(table(results))
+    print()
+    print(phase_table(results))
     floor = next(r for r in results if r["name"] == "floor")
     rows = []
     for r in results:
@@ -274,4 +325,7 @@ def run() -> tuple[str, list[Row]]:
 
 if __name__ == "__main__":
     n = int(sys.argv[1]) if len(sys.argv) > 1 else CHANGES
-    print(table(measure(n)))
+    res = measure(n)
+    print(table(res))
+    print()
+    print(phase_table(res))
