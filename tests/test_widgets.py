@@ -755,6 +755,16 @@ def test_field_explorer_change_leaves_the_colour_bar_alone(monkeypatch):
     assert calls == []
 
 
+def test_the_sent_jpeg_is_that_of_the_canvas_without_its_alpha():
+    import io
+
+    w = widgets.descent_explorer()
+    w.draw()
+    buf = io.BytesIO()
+    w._rgb().save(buf, format="jpeg", quality=widgets._base.JPEG_QUALITY, subsampling=0)
+    assert w.encoded() == buf.getvalue()
+
+
 def test_the_sent_image_is_the_canvas_without_its_alpha():
     w = widgets.arm_explorer()
     w.draw()

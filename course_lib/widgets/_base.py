@@ -526,7 +526,13 @@ class Explorer(W.VBox):
         """The figure as it is now, encoded as the page gets it (:data:`IMAGE_FORMAT`)."""
         buf = io.BytesIO()
         if IMAGE_FORMAT == "jpeg":
-            self._rgb().save(buf, format="jpeg", quality=JPEG_QUALITY, subsampling=0)
+            # the canvas's own RGBA memory read as RGBX (alpha as padding, no copy): the
+            # encoder takes RGB from it, the same bytes as from _rgb() without converting
+            canvas = self.fig.canvas
+            image = PIL.Image.frombuffer(
+                "RGBX", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBX", 0, 1
+            )
+            image.save(buf, format="jpeg", quality=JPEG_QUALITY, subsampling=0)
         else:
             self._rgb().save(buf, format="png", compress_level=1)
         return buf.getvalue()
