@@ -11,6 +11,7 @@ from collections.abc import Iterator
 import ipywidgets as W
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
 from .. import plotting as P
 from .. import scenarios
@@ -112,6 +113,12 @@ class _CSpaceExplorer(Explorer):
         self.ax_ws, self.ax_cs = fig.subplots(1, 2)
         drawn = P.draw_workspace(ws, ax=self.ax_ws, arm=arm, legend=False)
         self.obstacle_artists = drawn[1 : 1 + len(ws.obstacles)]
+        self._patch_obstacles = list(ws.obstacles)
+        # the outline of an unselected obstacle, as draw_obstacles draws it (off the figure)
+        (plain,) = P.draw_obstacles(
+            Workspace(obstacles=(Circle((0, 0), 1),)), ax=Figure().add_subplot()
+        )
+        self._obstacle_style = (plain.get_edgecolor(), plain.get_linewidth())
         (self.arm_line,) = P.draw_arm(arm, q0, ax=self.ax_ws, label="pose")
         self.ax_ws.set_title("workspace: drag an obstacle or its edge")
         self.cs = scenario.cspace()
@@ -240,6 +247,35 @@ class _CSpaceExplorer(Explorer):
         return self.colours[cs.occupied.T.astype(np.intp)]
 
     # ------------------------------------------------------------ update
+    def _show_obstacles(self, ws: Workspace, selected: int | None) -> None:
+        """Bring the obstacle patches to ``ws`` (the selected one outlined): moved and
+        resized in place while the obstacles are of the same kinds (adding a patch to the
+        axes again costs 4-5 ms a change), drawn anew after an add or a remove. The arm
+        and the pose are drawn over them."""
+        kinds = [type(ob) for ob in ws.obstacles]
+        if kinds != [type(p) for p in self._patch_obstacles]:
+            self.forget(*self.obstacle_artists)
+            for a in self.obstacle_artists:
+                a.remove()
+            self.obstacle_artists = P.draw_obstacles(ws, ax=self.ax_ws)
+            for a in self.obstacle_artists:
+                a.set_animated(True)
+            self._dynamic[0:0] = self.obstacle_artists
+        else:
+            for patch, ob in zip(self.obstacle_artists, ws.obstacles):
+                if isinstance(ob, Circle):
+                    patch.set_center(ob.center)
+                    patch.set_radius(ob.radius)
+                else:
+                    patch.set_xy((ob.xmin, ob.ymin))
+                    patch.set_width(ob.xmax - ob.xmin)
+                    patch.set_height(ob.ymax - ob.ymin)
+        self._patch_obstacles = list(ws.obstacles)
+        edge, width = self._obstacle_style
+        for j, patch in enumerate(self.obstacle_artists):
+            patch.set_edgecolor("C3" if j == selected else edge)
+            patch.set_linewidth(2.0 if j == selected else width)
+
     def _compute(self) -> str:
         k = self.value("obstacle")
         k = None if k is None or k < 0 else int(k)
@@ -249,14 +285,7 @@ class _CSpaceExplorer(Explorer):
         elif k is not None:
             self.obstacles[k] = self._from_sliders(k)
         ws = self._workspace()
-        self.forget(*self.obstacle_artists)
-        for a in self.obstacle_artists:
-            a.remove()
-        self.obstacle_artists = P.draw_obstacles(ws, ax=self.ax_ws)
-        if k is not None:
-            self.obstacle_artists[k].set_edgecolor("C3")
-            self.obstacle_artists[k].set_linewidth(2.0)
-        self.animate(*self.obstacle_artists)
+        self._show_obstacles(ws, k)
         a_deg, b_deg = self.value("alpha_deg"), self.value("beta_deg")
         self.marker.set_data([a_deg % 360], [b_deg % 360])
         l1, l2 = self.value("l1"), self.value("l2")
