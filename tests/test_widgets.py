@@ -823,3 +823,34 @@ def test_an_image_that_is_not_opaque_is_left_to_matplotlib():
     assert not w._paint(w.image)
     w.image.set_alpha(None)
     assert w._paint(w.image)
+
+
+def test_cspace_obstacles_move_in_place_and_stay_under_the_arm():
+    w = widgets.cspace_explorer()
+    patches_at_start = len(w.ax_ws.patches)
+    w.buttons["add_rectangle"].click()
+    patches = list(w.obstacle_artists)
+    assert len(patches) == 2
+    w.set_values(obstacle_x=30.0, obstacle_y=70.0, width=14.0, height=9.0)  # the rectangle
+    w.controls["obstacle"].value = 0
+    w.controls["radius"].value = 12.5
+    _healthy(w)
+    assert w.obstacle_artists == patches  # the same patches, moved and resized
+    circle, rect = w.obstacles
+    assert patches[0].center == tuple(circle.center) and patches[0].radius == 12.5
+    assert patches[1].get_xy() == (23.0, 65.5)
+    assert (patches[1].get_width(), patches[1].get_height()) == (14.0, 9.0)
+    # only the selected obstacle is outlined; the arm and the pose are drawn over them
+    assert [p.get_linewidth() for p in patches] == [2.0, w._obstacle_style[1]]
+    order = w._dynamic
+    assert max(order.index(p) for p in patches) < order.index(w.arm_line)
+    # in place or drawn anew: the same pixels
+    fast, _ = _pixels_both_ways(w)
+    w._patch_obstacles = []  # forces new patches
+    w.update()
+    assert w.obstacle_artists != patches and all(p.axes is None for p in patches)
+    anew, _ = _pixels_both_ways(w)
+    np.testing.assert_array_equal(fast, anew)
+    w.remove()
+    _healthy(w)
+    assert len(w.obstacle_artists) == 1 and len(w.ax_ws.patches) == patches_at_start
