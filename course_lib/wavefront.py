@@ -356,6 +356,19 @@ def _short_way(d: int, n: int) -> int:
     return (d + n // 2) % n - n // 2
 
 
+def _unravel(index: int, shape: tuple[int, ...]) -> list[int]:
+    """``np.unravel_index`` of one flat index, in Python ints (a walk does it every step).
+
+    >>> _unravel(23, (4, 5, 6)), [int(i) for i in np.unravel_index(23, (4, 5, 6))]
+    ([0, 3, 5], [0, 3, 5])
+    """
+    out = []
+    for n in reversed(shape):
+        index, i = divmod(index, n)
+        out.append(i)
+    return out[::-1]
+
+
 def _walk(
     lab: NDArray[np.integer],
     start: int,
@@ -380,8 +393,8 @@ def _walk(
     prev: int | None = None
     value = int(flat[start])
     for v in range(value - 1, 1, -1):  # the label drops by one per step: value - 2 steps
-        row = table[cur]
-        ok = np.flatnonzero(flat[row] == v).tolist()
+        row = table[cur].tolist()
+        ok = [k for k, x in enumerate(flat[row].tolist()) if x == v]
         if not ok:
             raise ValueError(
                 f"labels are not a wave-front for these settings: cell "
@@ -389,7 +402,7 @@ def _walk(
                 f"but no neighbour it may step to is labelled {v} (were they computed with "
                 f"other wrap or corner_cutting settings, or edited?)"
             )
-        here = np.unravel_index(cur, shape)
+        here = _unravel(cur, shape)
         to_goal = [int(g) - int(c) for g, c in zip(goal_idx, here)]
         if wrap:  # the goal's direction the short way round the torus
             to_goal = [_short_way(d, n) for d, n in zip(to_goal, shape)]
@@ -405,8 +418,11 @@ def _walk(
             cos = sum(a * b for a, b in zip(s, to_goal)) / math.sqrt(norm2[k])
             return away, turn, -cos, k
 
-        prev = min(ok, key=key)
-        cur = int(row[prev])
+        if prev in ok and not any(abs(g - d) > abs(g) for g, d in zip(to_goal, steps[prev])):
+            pass  # straight on: no other step has its key (False, -1, ...), the least
+        else:
+            prev = min(ok, key=key)
+        cur = row[prev]
         cells.append(cur)
     if cur != goal:  # a start labelled 2 that is not the goal cell
         raise ValueError("labels are not a wave-front: more than one cell is labelled 2")

@@ -7,6 +7,7 @@ believed. The tests compare the vectorised library against these.
 from __future__ import annotations
 
 import itertools
+import math
 from collections import deque
 from collections.abc import Iterator, Sequence
 
@@ -92,3 +93,46 @@ def bfs_labels(
                 lab[nxt] = lab[cell] + 1
                 queue.append(nxt)
     return lab
+
+
+def straightest_walk(
+    lab: np.ndarray,
+    start: tuple[int, ...],
+    goal: tuple[int, ...],
+    steps: Sequence[tuple[int, ...]],
+    *,
+    wrap: bool = False,
+    corner_cutting: bool = True,
+) -> list[tuple[int, ...]]:
+    """The documented walk, written out plainly: from ``start``, every step goes to an
+    allowed neighbour labelled one lower, chosen by, in turn, no coordinate taken further
+    from the goal, the smallest turn from the previous step (minus the signed squared
+    cosine), the step pointing most nearly at the goal, and the first in ``steps``."""
+    occ = lab == 1
+    cells = [start]
+    cur, prev = start, None
+    while lab[cur] > 2:
+        to_goal = [g - c for g, c in zip(goal, cur)]
+        if wrap:
+            to_goal = [(d + n // 2) % n - n // 2 for d, n in zip(to_goal, lab.shape)]
+        best = None
+        for k, s in enumerate(steps):
+            nxt = list(neighbours(occ, cur, wrap=wrap, corner_cutting=corner_cutting, steps=[s]))
+            if not nxt or lab[nxt[0]] != lab[cur] - 1:
+                continue
+            away = any(abs(g - d) > abs(g) for g, d in zip(to_goal, s))
+            n2 = sum(d * d for d in s)
+            if prev is None:
+                turn = 0.0
+            else:
+                p = steps[prev]
+                dot = sum(a * b for a, b in zip(s, p))
+                turn = -dot * abs(dot) / (n2 * sum(d * d for d in p))
+            cos = sum(a * b for a, b in zip(s, to_goal)) / math.sqrt(n2)
+            key = (away, turn, -cos, k)
+            if best is None or key < best[0]:
+                best = (key, k, nxt[0])
+        assert best is not None, "no neighbour one lower: not a wave"
+        _, prev, cur = best
+        cells.append(cur)
+    return cells

@@ -575,3 +575,37 @@ def test_the_memory_estimate_bounds_the_real_peak(budget, shape, cut):
         wave_labels(occ, (0,) * len(shape), corner_cutting=cut)
     budget(2 * peak / 2**20)  # and it is not wildly pessimistic
     wave_labels(occ, (0,) * len(shape), corner_cutting=cut)
+
+
+@settings(max_examples=120, deadline=None)
+@given(shapes, st.floats(0.0, 0.5), st.integers(0, 2**32 - 1), st.booleans(), st.booleans())
+def test_wave_path_is_the_documented_straightest_walk(shape, density, seed, wrap, cut):
+    from oracles import straightest_walk
+
+    from course_lib.wavefront import moore_steps
+
+    occ, goal = random_occupancy(shape, density, seed)
+    lab = bfs_labels(occ, goal, wrap=wrap, corner_cutting=cut)
+    steps = moore_steps(occ.ndim)
+    for start in map(tuple, np.argwhere(lab >= 2)):
+        got = wave_path(lab, start, wrap=wrap, corner_cutting=cut)
+        want = straightest_walk(lab, start, goal, steps, wrap=wrap, corner_cutting=cut)
+        assert [tuple(int(k) for k in c) for c in got] == want
+
+
+def test_wave_path_is_the_documented_walk_on_the_course_cspace():
+    from oracles import straightest_walk
+
+    from course_lib import scenarios
+    from course_lib.wavefront import MOORE_STEPS
+
+    cs = scenarios.DEFAULT.cspace()
+    goal = tuple(int(k) for k in cs.cell_of(scenarios.DEFAULT.goal_q()))
+    rng = np.random.default_rng(0)
+    for wrap in (False, True):
+        lab = wave_labels(cs.occupied, goal, wrap=wrap)
+        reached = np.argwhere(lab > 2)
+        for start in map(tuple, reached[rng.choice(len(reached), 25, replace=False)]):
+            got = wave_path(lab, start, wrap=wrap)
+            want = straightest_walk(lab, start, goal, MOORE_STEPS, wrap=wrap)
+            assert [tuple(int(k) for k in c) for c in got] == want
