@@ -264,14 +264,15 @@ def _wave_rgba(grid: np.ndarray, top: int, cmap: colors.Colormap) -> np.ndarray:
     >>> bool((rgba[0, 0] == matplotlib.colormaps["viridis"](0.0, bytes=True)).all())
     True
     """
-    lut = cmap(np.arange(cmap.N), bytes=True)
+    # each colour one 4-byte word: a gather of words is ten times one of rows of bytes
+    lut = np.ascontiguousarray(cmap(np.arange(cmap.N), bytes=True)).view(np.uint32).ravel()
     g = np.asarray(grid).T
     # as matplotlib: x = (v - vmin) / (vmax - vmin), entry floor(x * N), v = vmax the last
     index = np.clip(((g - 2) * (cmap.N / (top - 2))).astype(np.intp), 0, cmap.N - 1)
-    out = lut[index]
-    out[g == 1] = _OBSTACLE_RGBA
-    out[g == 0] = _UNREACHED_RGBA
-    return out
+    out = lut[np.ascontiguousarray(index)]  # C order, so the words can be seen as bytes
+    out[g == 1] = _OBSTACLE_RGBA.view(np.uint32)[0]
+    out[g == 0] = _UNREACHED_RGBA.view(np.uint32)[0]
+    return out.view(np.uint8).reshape(g.shape + (4,))
 
 
 # as matplotlib turns a colour into bytes (x 255, truncated)
