@@ -61,6 +61,13 @@ __all__ = ["PotentialField"]
 Aggregate = Literal["max", "sum"]
 
 
+#: Half a cell's diagonal, in steps (a little over, for round-off).
+_HALF_DIAGONAL = math.sqrt(0.5) * (1 + 1e-9)
+
+#: Cells whose candidate obstacle points one field keeps (a descent visits a few hundred).
+_CANDIDATE_CELLS = 4096
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class PotentialField:
     """Attractive plus repulsive potential over a C-space, and its force ``-grad U``.
@@ -223,16 +230,25 @@ class PotentialField:
         i = min(max(round(a / cs.step), 0), n - 1)
         j = min(max(round(b / cs.step), 0), n - 1)
         sa, sb = a - float(cs.alphas[i]), b - float(cs.betas[j])
-        bound = float(self._nearest_distance_grid()[i, j]) - math.sqrt(sa * sa + sb * sb)
-        if not bound < self.rho0 * (1 + 1e-9) + 1e-12:
+        off = math.sqrt(sa * sa + sb * sb)
+        near = float(self._nearest_distance_grid()[i, j])
+        if not near - off < self.rho0 * (1 + 1e-9) + 1e-12:
             return pot, fa, fb
-        tree = self._tree
-        assert tree is not None  # there are obstacle points (checked above)
-        dist, k = tree.query((a, b), k=1, distance_upper_bound=self.rho0)
-        if not math.isfinite(dist):
-            return pot, fa, fb
-        point = self.obstacle_points[k]
-        d0, d1 = a - float(point[0]), b - float(point[1])
+        if off <= cs.step * _HALF_DIAGONAL:  # q lies in cell (i, j): its own few candidates
+            best = math.inf
+            for pa, pb in self._candidates(i, j, near):
+                e0, e1 = a - pa, b - pb
+                e = e0 * e0 + e1 * e1
+                if e < best:
+                    best, d0, d1 = e, e0, e1
+        else:  # off the grid: the tree
+            tree = self._tree
+            assert tree is not None  # there are obstacle points (checked above)
+            dist, k = tree.query((a, b), k=1, distance_upper_bound=self.rho0)
+            if not math.isfinite(dist):
+                return pot, fa, fb
+            point = self.obstacle_points[k]
+            d0, d1 = a - float(point[0]), b - float(point[1])
         # the terms of _terms, one offset
         rho = math.sqrt(d0 * d0 + d1 * d1)
         if rho == 0:
@@ -242,6 +258,27 @@ class PotentialField:
             coef = self.eta * gap / (rho * rho * rho)
             return pot + 0.5 * self.eta * gap * gap, fa + coef * d0, fb + coef * d1
         return pot, fa, fb
+
+    def _candidates(self, i: int, j: int, near: float) -> list[tuple[float, float]]:
+        """The obstacle points that can be nearest to a configuration in cell ``(i, j)``
+        (within half a diagonal of its sample ``c``), as float pairs; cached per cell.
+
+        ``near`` is the distance from ``c`` to its nearest obstacle point. For ``q`` within
+        ``r`` of ``c``, the nearest point ``p`` to ``q`` has ``|p - q| <= near + r``, so
+        ``|p - c| <= near + 2r``: every point within that of ``c`` is a candidate."""
+        cells = self._cached("candidates", dict)
+        found = cells.get((i, j))
+        if found is None:
+            if len(cells) >= _CANDIDATE_CELLS:
+                cells.clear()
+            cs = self.cspace
+            tree = self._tree
+            assert tree is not None  # there are obstacle points (checked by the caller)
+            reach = (near + 2 * cs.step * _HALF_DIAGONAL) * (1 + 1e-9) + 1e-12
+            ks = tree.query_ball_point((float(cs.alphas[i]), float(cs.betas[j])), reach)
+            found = [tuple(p) for p in self.obstacle_points[sorted(ks)].tolist()]
+            cells[(i, j)] = found
+        return found
 
     @property
     def _any_occupied(self) -> bool:

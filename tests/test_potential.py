@@ -533,3 +533,30 @@ def test_grid_refuses_a_computation_over_the_memory_budget() -> None:
         finally:
             set_memory_budget(old)
         assert field.grid()[0].shape == (64, 64)  # refused, not broken
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_one_configuration_finds_the_nearest_point_from_its_cells_candidates(seed: int) -> None:
+    # one configuration with "max" looks for its nearest obstacle point among its cell's
+    # candidates, not in the KD-tree: at the edges of the cells (half a diagonal from the
+    # sample, where the candidates' bound is tight), in every cell near an obstacle, and off
+    # the grid (the tree), it must find the point the tree finds (the batch path's)
+    rng = np.random.default_rng(seed)
+    field = random_field(seed, "max")
+    cs = field.cspace
+    near = np.argwhere(field._nearest_distance_grid() < field.rho0 + cs.step)
+    centres = np.stack([cs.alphas[near[:, 0]], cs.betas[near[:, 1]]], axis=-1)
+    angle = rng.uniform(0, 2 * np.pi, len(centres))
+    edge = 0.5 * np.sqrt(2) * cs.step * (1 - 1e-9)
+    q = np.concatenate(
+        [
+            centres + edge * np.stack([np.cos(angle), np.sin(angle)], axis=-1),
+            centres + rng.uniform(-0.5, 0.5, centres.shape) * cs.step,
+            rng.uniform(-0.3, 0.0, size=(20, 2)),  # off the grid: the tree
+        ]
+    )
+    _, batch_f = field.potential_and_force(q)
+    assert np.count_nonzero(np.abs(batch_f + field.zeta * (q - field.goal)).sum(-1)) > 50
+    for k, one in enumerate(q):
+        np.testing.assert_array_equal(field.force(one), batch_f[k])
+    assert 0 < len(field._cache["candidates"]) <= len(near)
