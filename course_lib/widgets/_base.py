@@ -360,12 +360,17 @@ class Explorer(W.VBox):
         self._pointer({"type": "mouseup", "dataX": px, "dataY": py})
 
     # ------------------------------------------------------------ drawing
-    def animate(self, *artists: Artist) -> None:
+    def animate(self, *artists: Artist, under: bool = False) -> None:
         """Mark artists that change on (almost) every update (lines, markers): they are
-        drawn over a cached picture of the rest, so a change that moves only them is cheap."""
+        drawn over a cached picture of the rest, so a change that moves only them is cheap.
+        They are drawn in the order given, after those marked before (``under=True``:
+        before them)."""
         for a in artists:
             a.set_animated(True)
-            self._dynamic.append(a)
+        if under:
+            self._dynamic[:0] = artists
+        else:
+            self._dynamic.extend(artists)
 
     def layer(self, *artists: Artist) -> None:
         """Mark artists that change now and then (an image, contours, a surface, a colour

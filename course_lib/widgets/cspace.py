@@ -258,9 +258,7 @@ class _CSpaceExplorer(Explorer):
             for a in self.obstacle_artists:
                 a.remove()
             self.obstacle_artists = P.draw_obstacles(ws, ax=self.ax_ws)
-            for a in self.obstacle_artists:
-                a.set_animated(True)
-            self._dynamic[0:0] = self.obstacle_artists
+            self.animate(*self.obstacle_artists, under=True)
         else:
             for patch, ob in zip(self.obstacle_artists, ws.obstacles):
                 if isinstance(ob, Circle):
