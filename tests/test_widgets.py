@@ -797,6 +797,9 @@ def test_cspace_image_painted_is_matplotlibs_at_every_resolution():
         w.controls["resolution_deg"].value = res
         w.controls["radius"].value = w.controls["radius"].value + 1.0
         _healthy(w)
+        cs = w.cs
+        np.testing.assert_array_equal(w.rgba(cs), w.colours[cs.occupied.T.astype(int)])
+        assert w.image.get_extent() == list(cs.extent_deg)
         fast, slow = _pixels_both_ways(w)
         assert all(m is not None for m in w._image_maps.values())  # it was painted
         np.testing.assert_array_equal(fast, slow, err_msg=f"at {res} deg")
@@ -854,3 +857,19 @@ def test_cspace_obstacles_move_in_place_and_stay_under_the_arm():
     w.remove()
     _healthy(w)
     assert len(w.obstacle_artists) == 1 and len(w.ax_ws.patches) == patches_at_start
+
+
+@pytest.mark.parametrize("resolution", [2.0, 5.0, 10.0])
+def test_field_surface_and_contours_span_the_whole_cspace(resolution):
+    # the drawn samples run from the first cell to the last (they used to stop one sample
+    # step short of 360 deg: at 350 deg on the 2-degree grid)
+    from course_lib.widgets.field import CONTOUR_SAMPLES, SURFACE_SAMPLES
+
+    w = widgets.field_explorer(SC.with_(resolution_deg=resolution))
+    _healthy(w)
+    n = w.cs.n
+    for idx, k in ((w.idx_surface, SURFACE_SAMPLES), (w.idx_contour, CONTOUR_SAMPLES)):
+        assert idx[0] == 0 and idx[-1] == n - 1
+        assert len(idx) == min(k, n) and np.all(np.diff(idx) > 0)
+    top = np.degrees(w.cs.alphas[-1])
+    assert w.aa.max() == top and w.bb.max() == top and w.a_c[-1] == top

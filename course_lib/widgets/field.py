@@ -63,6 +63,16 @@ def _contour_paths(x: np.ndarray, y: np.ndarray, z: np.ndarray, levels: np.ndarr
     return paths
 
 
+def _spread(n: int, k: int) -> np.ndarray:
+    """``k`` indices into ``n`` samples, evenly spread from the first to the last (all
+    ``n`` when ``k >= n``), so that what is drawn spans the whole C-space.
+
+    >>> _spread(180, 5).tolist(), _spread(4, 10).tolist()
+    ([0, 45, 90, 134, 179], [0, 1, 2, 3])
+    """
+    return np.unique(np.linspace(0, n - 1, min(k, n)).round().astype(np.intp))
+
+
 def _quads(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
     """The surface's quadrilaterals, shape ``((n-1)*(m-1), 4, 3)``, from grids ``(n, m)``."""
     pts = np.stack([x, y, z], axis=-1)
@@ -112,9 +122,10 @@ class _FieldExplorer(Explorer):
             g = np.degrees(np.mod(self.goal, 2 * np.pi))
             self.goal_marker.set_data([g[0]], [g[1]])
         n = self.cs.n
-        s_surf = max(1, round(n / SURFACE_SAMPLES))
-        s_cont = max(1, round(n / CONTOUR_SAMPLES))
-        self.idx_surface, self.idx_contour = np.r_[0:n:s_surf], np.r_[0:n:s_cont]
+        self.idx_surface, self.idx_contour = (
+            _spread(n, SURFACE_SAMPLES),
+            _spread(n, CONTOUR_SAMPLES),
+        )
         a = np.degrees(self.cs.alphas)
         b = np.degrees(self.cs.betas)
         self.aa, self.bb = np.meshgrid(a[self.idx_surface], b[self.idx_surface], indexing="ij")
