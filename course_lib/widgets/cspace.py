@@ -244,7 +244,10 @@ class _CSpaceExplorer(Explorer):
     def rgba(self, cs: CSpace) -> np.ndarray:
         """The C-space image: ``colours[1]`` (occupied) or ``colours[0]`` per cell,
         shape ``(n, n, 4)``, beta up the rows as ``imshow`` wants it."""
-        return self.colours[cs.occupied.T.astype(np.intp)]
+        # one 4-byte word a cell: a tenth of the time of gathering rows of four bytes
+        free, occupied = np.ascontiguousarray(self.colours).view(np.uint32).ravel()
+        words = np.ascontiguousarray(np.where(cs.occupied.T, occupied, free))
+        return words.view(np.uint8).reshape(words.shape + (4,))
 
     # ------------------------------------------------------------ update
     def _show_obstacles(self, ws: Workspace, selected: int | None) -> None:
@@ -301,14 +304,15 @@ class _CSpaceExplorer(Explorer):
                 self._cache.clear()
             self._cache[key] = cs
         if cs is not self.cs:
-            # a new resolution moves the axis limits (half a cell each side): a full redraw
-            self.invalidate(frame=cs.n != self.cs.n)
+            resized = cs.n != self.cs.n
+            self.invalidate(frame=resized)
             self.cs = cs
             self.image.set_data(self.rgba(cs))
-            self.image.set_extent(cs.extent_deg)
-            lo, hi = cs.extent_deg[:2]
-            self.ax_cs.set_xlim(lo, hi)
-            self.ax_cs.set_ylim(lo, hi)
+            if resized:  # a new resolution moves the axis limits (half a cell each side)
+                self.image.set_extent(cs.extent_deg)
+                lo, hi = cs.extent_deg[:2]
+                self.ax_cs.set_xlim(lo, hi)
+                self.ax_cs.set_ylim(lo, hi)
         q = np.radians([a_deg, b_deg])
         xy = P.arm_xy(arm, q)
         self.arm_line.set_data(xy[:, 0], xy[:, 1])
