@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import weakref
 from dataclasses import dataclass
 from dataclasses import field as _dc_field
 from functools import lru_cache
@@ -60,6 +61,9 @@ __all__ = ["PotentialField"]
 
 Aggregate = Literal["max", "sum"]
 
+
+#: Per C-space object (while it lives), what every field over it shares: see _shared.
+_GEOMETRY: weakref.WeakKeyDictionary[CSpace, dict[str, Any]] = weakref.WeakKeyDictionary()
 
 #: Half a cell's diagonal, in steps (a little over, for round-off).
 _HALF_DIAGONAL = math.sqrt(0.5) * (1 + 1e-9)
@@ -139,7 +143,7 @@ class PotentialField:
     eta: float
     rho0: float
     aggregate: Aggregate = "max"
-    # lazily computed, read-only results (grid, obstacle points, KD-tree, distances)
+    # lazily computed, read-only results of this field (its grid); see also _shared
     _cache: dict[str, Any] = _dc_field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -166,10 +170,16 @@ class PotentialField:
             f"aggregate={self.aggregate!r})"
         )
 
-    def _cached(self, key: str, make: Any) -> Any:
-        if key not in self._cache:
-            self._cache[key] = make()
-        return self._cache[key]
+    def _shared(self, key: str, make: Any) -> Any:
+        """What depends on the C-space alone (obstacle points, KD-tree, distances, nearest
+        candidates), computed once for every field over the same C-space object: a new
+        gain or rho0 (a slider of the descent explorer) builds none of it again."""
+        cache = _GEOMETRY.get(self.cspace)
+        if cache is None:
+            cache = _GEOMETRY.setdefault(self.cspace, {})
+        if key not in cache:
+            cache[key] = make()
+        return cache[key]
 
     @property
     def obstacle_points(self) -> NDArray[np.float64]:
@@ -183,13 +193,13 @@ class PotentialField:
             ii, jj = np.nonzero(cs.occupied)
             return readonly(np.stack([cs.alphas[ii], cs.betas[jj]], axis=-1))
 
-        return self._cached("points", make)
+        return self._shared("points", make)
 
     @property
     def _tree(self) -> cKDTree | None:
         """The KD-tree of the obstacle points, built when an exact query first needs it."""
         pts = self.obstacle_points
-        return self._cached("tree", lambda: cKDTree(pts) if len(pts) else None)
+        return self._shared("tree", lambda: cKDTree(pts) if len(pts) else None)
 
     # -- exact evaluation at arbitrary configurations ------------------------------------
     def _evaluate(self, q: ArrayLike) -> tuple[NDArray, NDArray]:
@@ -266,7 +276,7 @@ class PotentialField:
         ``near`` is the distance from ``c`` to its nearest obstacle point. For ``q`` within
         ``r`` of ``c``, the nearest point ``p`` to ``q`` has ``|p - q| <= near + r``, so
         ``|p - c| <= near + 2r``: every point within that of ``c`` is a candidate."""
-        cells = self._cached("candidates", dict)
+        cells = self._shared("candidates", dict)
         found = cells.get((i, j))
         if found is None:
             if len(cells) >= _CANDIDATE_CELLS:
@@ -282,7 +292,7 @@ class PotentialField:
 
     @property
     def _any_occupied(self) -> bool:
-        return self._cached("any", lambda: bool(self.cspace.occupied.any()))
+        return self._shared("any", lambda: bool(self.cspace.occupied.any()))
 
     def _terms(self, d: NDArray) -> tuple[NDArray, NDArray, NDArray]:
         """Repulsive potential, force and on-point flags of obstacle points at ``d = q - q_k``."""
@@ -291,7 +301,7 @@ class PotentialField:
     def _nearest_distance_grid(self) -> NDArray[np.float64]:
         """Distance from every sample to its nearest obstacle sample (cached)."""
         cs = self.cspace
-        return self._cached(
+        return self._shared(
             "dist", lambda: readonly(ndimage.distance_transform_edt(~cs.occupied, sampling=cs.step))
         )
 

@@ -541,6 +541,8 @@ def test_one_configuration_finds_the_nearest_point_from_its_cells_candidates(see
     # candidates, not in the KD-tree: at the edges of the cells (half a diagonal from the
     # sample, where the candidates' bound is tight), in every cell near an obstacle, and off
     # the grid (the tree), it must find the point the tree finds (the batch path's)
+    import course_lib.potential as potential
+
     rng = np.random.default_rng(seed)
     field = random_field(seed, "max")
     cs = field.cspace
@@ -559,4 +561,25 @@ def test_one_configuration_finds_the_nearest_point_from_its_cells_candidates(see
     assert np.count_nonzero(np.abs(batch_f + field.zeta * (q - field.goal)).sum(-1)) > 50
     for k, one in enumerate(q):
         np.testing.assert_array_equal(field.force(one), batch_f[k])
-    assert 0 < len(field._cache["candidates"]) <= len(near)
+    assert 0 < len(potential._GEOMETRY[cs]["candidates"]) <= len(near)
+
+
+def test_fields_over_one_cspace_share_its_geometry_and_nothing_else() -> None:
+    # a new gain or rho0 (the descent explorer's sliders) must not rebuild the KD-tree, the
+    # distances or the candidates; a field over another C-space object gets its own
+    import course_lib.potential as potential
+
+    field = random_field(2, "max")
+    q = field.obstacle_points[0] + 0.3 * field.rho0
+    f1 = field.force(q)
+    other = PotentialField(field.cspace, field.goal, 2 * field.zeta, 3 * field.eta, field.rho0)
+    assert other._tree is field._tree
+    assert other._nearest_distance_grid() is field._nearest_distance_grid()
+    f2 = other.force(q)
+    # the forces are those of a field with its own caches (a copy of the C-space)
+    cs = CSpace.from_occupancy(field.cspace.occupied)
+    fresh = PotentialField(cs, field.goal, 2 * field.zeta, 3 * field.eta, field.rho0)
+    assert fresh._tree is not field._tree
+    np.testing.assert_array_equal(fresh.force(q), f2)
+    assert not np.array_equal(f1, f2)
+    assert len(potential._GEOMETRY[field.cspace]["candidates"]) > 0
