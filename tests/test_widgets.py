@@ -678,9 +678,11 @@ def test_field_surface_is_the_field_over_its_cut(change):
     rel = np.where(finite, np.minimum(u, top), top) / top
     idx = w.idx_surface
     expect = rel[np.ix_(idx, idx)]
+    fi, fj = w.surface.flip  # the mesh runs each axis from far to near
+    expect = expect[:: -1 if fi else 1, :: -1 if fj else 1]
     # each quadrilateral is coloured by the mean of its four corners
     corners = (expect[:-1, :-1] + expect[1:, :-1] + expect[1:, 1:] + expect[:-1, 1:]) / 4
-    np.testing.assert_allclose(np.asarray(w.surface.get_array()), corners.ravel())
+    np.testing.assert_allclose(np.asarray(w.surface.get_array()).ravel(), corners.ravel())
     assert f"{top:.3g}" in w.message
 
 
@@ -873,3 +875,84 @@ def test_field_surface_and_contours_span_the_whole_cspace(resolution):
         assert len(idx) == min(k, n) and np.all(np.diff(idx) > 0)
     top = np.degrees(w.cs.alphas[-1])
     assert w.aa.max() == top and w.bb.max() == top and w.a_c[-1] == top
+
+
+def _surface_reference(w):
+    """The explorer's surface heights now, and its axes' projection of a grid of points."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    task = w.scenario.with_(
+        zeta=w.value("zeta"),
+        eta=w.value("eta"),
+        rho0=np.radians(w.value("rho0_deg")),
+        aggregate=w.value("aggregate"),
+    )
+    z, top = P.clip_potential(w.potential(task))
+    zs = (z / top)[np.ix_(w.idx_surface, w.idx_surface)]
+    m = w.ax3.get_proj()
+
+    def project(height):
+        px, py, depth = proj3d.proj_transform(w.aa.ravel(), w.bb.ravel(), height.ravel(), m)
+        return px.reshape(w.aa.shape), py.reshape(w.aa.shape), depth.reshape(w.aa.shape)
+
+    return zs, project
+
+
+@pytest.mark.parametrize("change", [{}, {"eta": 3.0}, {"aggregate": "sum", "rho0_deg": 30.0}])
+def test_field_surface_mesh_is_the_projected_surface_in_painters_order(change):
+    w = widgets.field_explorer()
+    w.set_values(**change)
+    _healthy(w)
+    zs, project = _surface_reference(w)
+    fi, fj = w.surface.flip
+    order = (slice(None, None, -1 if fi else 1), slice(None, None, -1 if fj else 1))
+    # the mesh's vertices are the surface's points as the 3-D axes project them
+    px, py, _ = project(zs)
+    xy = w.surface.get_coordinates()
+    np.testing.assert_allclose(xy[..., 0], px[order], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(xy[..., 1], py[order], rtol=0, atol=1e-12)
+    # in the mesh's order both axes run from far to near (a larger depth is further away)
+    _, _, depth = project(np.zeros_like(zs))
+    d = depth[order]
+    assert np.all(np.diff(d, axis=0) < 0) and np.all(np.diff(d, axis=1) < 0)
+    # orthographic: a point's screen x does not depend on its height ...
+    sx0, sx1 = project(np.zeros_like(zs))[0], project(np.ones_like(zs))[0]
+    np.testing.assert_allclose(sx0, sx1, rtol=0, atol=1e-12)
+    # ... so quads diagonal "the other way" (later row, earlier column) never overlap on
+    # screen: with same-row and same-column quads drawn far to near, the order is correct
+    sx = sx0[order]
+    corners = np.stack([sx[:-1, :-1], sx[1:, :-1], sx[1:, 1:], sx[:-1, 1:]])
+    lo, hi = corners.min(0), corners.max(0)
+    rows, cols = lo.shape
+    i, j = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
+    i, j, lo, hi = i.ravel(), j.ravel(), lo.ravel(), hi.ravel()
+    later = (i[None, :] > i[:, None]) & (j[None, :] < j[:, None])  # [first, second]
+    apart = (hi[None, :] <= lo[:, None] + 1e-12) | (hi[:, None] <= lo[None, :] + 1e-12)
+    assert later.sum() > 10_000 and np.all(apart[later])
+
+
+def test_field_surface_mesh_draws_what_plot_surface_draws():
+    # the same surface drawn by matplotlib's plot_surface (each quad a polygon, sorted by its
+    # centre's depth): the pictures agree but for quad edges and the steep walls, where a
+    # centre-depth sort and the exact order differ
+    w = widgets.field_explorer()
+    w.invalidate()
+    w.draw()
+    ours = np.asarray(w.fig.canvas.buffer_rgba())[..., :3].astype(int)
+    zs, _ = _surface_reference(w)
+    ref = w.ax3.plot_surface(
+        w.aa, w.bb, zs, cmap="viridis", norm=w.norm, linewidth=0, antialiased=False,
+        rstride=1, cstride=1,
+    )  # fmt: skip
+    w.surface.set_visible(False)
+    w.layer(ref)
+    w.invalidate()
+    w.draw()
+    theirs = np.asarray(w.fig.canvas.buffer_rgba())[..., :3].astype(int)
+    x0, y0, x1, y1 = w.ax3.bbox.extents
+    height = ours.shape[0]
+    box = (slice(int(height - y1), int(height - y0)), slice(int(x0), int(x1)))
+    surface = (theirs[box] < 235).any(-1) | (ours[box] < 235).any(-1)
+    differ = np.abs(ours[box] - theirs[box]).max(-1) > 8
+    assert surface.sum() > 20_000
+    assert differ.sum() < 0.15 * surface.sum()
