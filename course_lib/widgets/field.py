@@ -80,22 +80,22 @@ class _Mesh(QuadMesh):
     coordinates, its quads ordered back to front: drawn by Agg in one call, 7 times faster
     than the surface's polygons one at a time.
 
-    Under an orthographic view a quad can only hide one further along both grid directions
-    towards the viewer, or one in its own row or column nearer to the viewer (two quads that
-    are diagonal the other way share at most a corner on screen), so the rows and the
-    columns, each run from far to near, are a correct painter's order."""
+    Under an orthographic view a point's screen x does not depend on its height, and two
+    quads diagonal "the other way" (one index larger, the other smaller) share at most a
+    corner on screen. Quads that can overlap share a row or a column, or have both indices
+    larger or smaller; so with both grid directions run from far to near, row after row is
+    a correct painter's order."""
 
     def show(self, ax: Axes3D, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> None:
         """Show the surface through the vertices ``(x, y, z)`` (grids of one shape), each
         quad coloured by the mean of its four corners (as ``plot_surface`` does)."""
         m = ax.get_proj()
-        px, py, depth = proj3d.proj_transform(x.ravel(), y.ravel(), z.ravel(), m)
         shape = x.shape
-        px, py, depth = (v.reshape(shape) for v in (px, py, depth))
-        _, _, flat = proj3d.proj_transform(x.ravel(), y.ravel(), np.zeros(x.size), m)
-        flat = flat.reshape(shape)
+        px, py, _ = proj3d.proj_transform(x.ravel(), y.ravel(), z.ravel(), m)
+        _, _, depth = proj3d.proj_transform(x.ravel(), y.ravel(), np.zeros(x.size), m)
+        px, py, depth = px.reshape(shape), py.reshape(shape), depth.reshape(shape)
         # a larger depth is further from the viewer: run each axis from far to near
-        self.flip = (bool(flat[-1, 0] > flat[0, 0]), bool(flat[0, -1] > flat[0, 0]))
+        self.flip = (bool(depth[-1, 0] > depth[0, 0]), bool(depth[0, -1] > depth[0, 0]))
         order = (slice(None, None, -1 if self.flip[0] else 1),
                  slice(None, None, -1 if self.flip[1] else 1))  # fmt: skip
         xy = self.get_coordinates()
