@@ -15,6 +15,7 @@ import numpy as np
 import PIL.Image
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
+from matplotlib.backend_bases import RendererBase
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.image import AxesImage
@@ -408,13 +409,16 @@ class Explorer(W.VBox):
             self._frame = canvas.copy_from_bbox(self.fig.bbox)
             self._layer_cache = None
             self._image_maps.clear()
+        # one renderer for every artist (fig.draw_artist asks the canvas for it each time,
+        # which checks the figure's size: about 35 us a call)
+        renderer = canvas.get_renderer()
         if self._layer_cache is None:
             canvas.restore_region(self._frame)
             if self._layers:
                 axes = []
                 for a in self._layers:
                     if not (isinstance(a, AxesImage) and a.get_visible() and self._paint(a)):
-                        _draw_layer(self.fig, a)
+                        _draw_layer(renderer, a)
                     ax = getattr(a, "axes", None)
                     if not isinstance(a, Axes) and ax is not None and ax not in axes:
                         axes.append(ax)
@@ -422,13 +426,13 @@ class Explorer(W.VBox):
                     if ax.name == "3d":
                         continue
                     for spine in ax.spines.values():
-                        self.fig.draw_artist(spine)
+                        spine.draw(renderer)
             self._layer_cache = canvas.copy_from_bbox(self.fig.bbox)
         else:
             canvas.restore_region(self._layer_cache)
         for a in self._dynamic:
             if a.get_visible():
-                self.fig.draw_artist(a)
+                a.draw(renderer)
 
     def _paint(self, image: AxesImage) -> bool:
         """Draw an opaque RGBA image layer with nearest-neighbour sampling straight into the
@@ -602,8 +606,8 @@ def _remove(a: Artist) -> None:
         part.remove()
 
 
-def _draw_layer(fig: Figure, a: Artist) -> None:
+def _draw_layer(renderer: RendererBase, a: Artist) -> None:
     for part in _parts(a):
         if hasattr(part, "do_3d_projection") and part.axes is not None:
             part.do_3d_projection()  # a 3-D collection needs the axes' projection first
-        fig.draw_artist(part)
+        part.draw(renderer)
