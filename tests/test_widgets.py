@@ -931,6 +931,36 @@ def test_field_surface_mesh_is_the_projected_surface_in_painters_order(change):
     assert later.sum() > 10_000 and np.all(apart[later])
 
 
+@pytest.mark.parametrize(
+    "turn",
+    [
+        lambda ax: ax.view_init(elev=20, azim=-120),  # the far corner changes: new flips
+        lambda ax: ax.view_init(elev=55, azim=-60),
+        lambda ax: ax.set_zlim(0, 2),
+        lambda ax: ax.set_box_aspect((1, 2, 1)),
+    ],
+)
+def test_field_surface_mesh_follows_a_new_view(turn):
+    # the projection is kept between changes: a new view must still be projected anew
+    w = widgets.field_explorer()
+    flip_before = w.surface.flip
+    turn(w.ax3)
+    w.invalidate(frame=True)
+    w.set_values(eta=1.5 * w.value("eta"))
+    _healthy(w)
+    zs, project = _surface_reference(w)
+    _, _, depth = project(np.zeros_like(zs))
+    fi, fj = w.surface.flip
+    assert (fi, fj) == (bool(depth[-1, 0] > depth[0, 0]), bool(depth[0, -1] > depth[0, 0]))
+    order = (slice(None, None, -1 if fi else 1), slice(None, None, -1 if fj else 1))
+    px, py, _ = project(zs)
+    xy = w.surface.get_coordinates()
+    np.testing.assert_allclose(xy[..., 0], px[order], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(xy[..., 1], py[order], rtol=0, atol=1e-12)
+    if w.ax3.azim == -120:
+        assert w.surface.flip != flip_before
+
+
 def test_field_surface_mesh_draws_what_plot_surface_draws():
     # the same surface drawn by matplotlib's plot_surface (each quad a polygon, sorted by its
     # centre's depth): the pictures agree but for quad edges and the steep walls, where a

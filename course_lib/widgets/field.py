@@ -86,16 +86,37 @@ class _Mesh(QuadMesh):
     larger or smaller; so with both grid directions run from far to near, row after row is
     a correct painter's order."""
 
+    _view: tuple | None = None
+
+    def _projection(self, ax: Axes3D, x: np.ndarray, y: np.ndarray) -> tuple:
+        """``(M, flip)``: the axes' projection matrix and which grid directions to reverse,
+        computed again only when the view (angles, limits, box) or the grid changes:
+        ``get_proj`` is most of the cost of a change of heights alone."""
+        key = (
+            ax.elev, ax.azim, getattr(ax, "roll", None),
+            ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d(),
+            ax.get_xscale(), ax.get_yscale(), ax.get_zscale(),
+            getattr(ax, "_dist", None), getattr(ax, "_focal_length", None),
+            tuple(np.atleast_1d(getattr(ax, "_box_aspect", ()))),
+            getattr(ax, "_vertical_axis", None),
+            x.shape, x.tobytes(), y.tobytes(),
+        )  # fmt: skip
+        if self._view is None or self._view[0] != key:
+            m = ax.get_proj()
+            _, _, depth = proj3d.proj_transform(x.ravel(), y.ravel(), np.zeros(x.size), m)
+            depth = depth.reshape(x.shape)
+            # a larger depth is further from the viewer: run each axis from far to near
+            flip = (bool(depth[-1, 0] > depth[0, 0]), bool(depth[0, -1] > depth[0, 0]))
+            self._view = (key, m, flip)
+        return self._view[1], self._view[2]
+
     def show(self, ax: Axes3D, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> None:
         """Show the surface through the vertices ``(x, y, z)`` (grids of one shape), each
         quad coloured by the mean of its four corners (as ``plot_surface`` does)."""
-        m = ax.get_proj()
+        m, self.flip = self._projection(ax, x, y)
         shape = x.shape
         px, py, _ = proj3d.proj_transform(x.ravel(), y.ravel(), z.ravel(), m)
-        _, _, depth = proj3d.proj_transform(x.ravel(), y.ravel(), np.zeros(x.size), m)
-        px, py, depth = px.reshape(shape), py.reshape(shape), depth.reshape(shape)
-        # a larger depth is further from the viewer: run each axis from far to near
-        self.flip = (bool(depth[-1, 0] > depth[0, 0]), bool(depth[0, -1] > depth[0, 0]))
+        px, py = px.reshape(shape), py.reshape(shape)
         order = (slice(None, None, -1 if self.flip[0] else 1),
                  slice(None, None, -1 if self.flip[1] else 1))  # fmt: skip
         xy = self.get_coordinates()
@@ -146,6 +167,7 @@ class _FieldExplorer(Explorer):
         )
         self.ax_c.add_collection(self.contours, autolim=False)
         self.contour_levels = LEVELS[:0]
+        self.level_colors = self.cbar.cmap(self.norm(LEVELS))  # each level's, once
         self._units: dict[tuple, tuple] = {}
         (self.goal_marker,) = self.ax_c.plot(
             [], [], "*", color=P.GOAL_COLOR, markeredgecolor="w", markersize=14, zorder=5
@@ -222,7 +244,7 @@ class _FieldExplorer(Explorer):
         zc = rel[np.ix_(self.idx_contour, self.idx_contour)]
         levels = LEVELS[LEVELS > zc.min()]
         self.contours.set_paths(_contour_paths(self.a_c, self.b_c, zc.T, levels))
-        self.contours.set_edgecolor(self.cbar.cmap(self.norm(levels)))
+        self.contours.set_edgecolor(self.level_colors[LEVELS > zc.min()])
         self.contour_levels = levels
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
