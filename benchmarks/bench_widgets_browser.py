@@ -1,26 +1,30 @@
 """Explorers in the browser: key press to painted figure in Chromium, and the kernel's time.
 
 A notebook made here shows every explorer (built with the notebooks' defaults, so at the
-notebooks' grid) and a *floor*: a trivial explorer on the same ``Explorer`` base whose
-callback moves one small dot on a blank figure of the largest explorers' pixel size, so it
-sends a nearly blank PNG of the same size through the same widget path. JupyterLab and
-headless Chromium are started by the browser tests' harness (``tests/browser``).
+notebooks' grid), each after a *floor* of its own: a trivial explorer on the same
+``Explorer`` base whose callback moves one small dot on a blank figure of the largest
+explorers' pixel size, so it sends a nearly blank image of the same size through the same
+widget path. JupyterLab and headless Chromium are started by the browser tests' harness
+(``tests/browser``), in a viewport tall enough to show an explorer and its floor together.
 
-For each measured slider the slider's handle is focused and ArrowRight (ArrowLeft at the
-maximum) pressed, ``CHANGES`` times, one change at a time. In the page, a capturing
+For each measured slider the slider's handle and its floor's are focused in turn and
+ArrowRight (ArrowLeft at the maximum) pressed, ``CHANGES`` times each, one change at a
+time, alternating: this machine's speed drifts by tens of per cent within minutes, so each
+explorer is judged against a floor measured under the same conditions (the floor row pools
+every floor's changes). In the page, a capturing
 ``keydown`` listener notes the time of the key press; a ``MutationObserver`` on the cell's
 output sees the new figure arrive, waits for it to decode and for two animation frames
 (the second runs after the frame that shows it was painted) and notes the time again. In
 the kernel every ``update`` of the explorer is timed (``perf_counter``, the whole update:
-computation, drawing, PNG encoding and handing the image to the widget) and written to a
-log file beside the notebook. p50 and p90 of both, per slider; the floor in the same run
-is what makes runs on a busy machine comparable.
+computation, drawing, image encoding and handing the image to the widget) and written to a
+log file beside the notebook. p50 and p90 of both, per slider, and of its floor's changes.
 
     python benchmarks/run.py widgets_browser
     python benchmarks/bench_widgets_browser.py [CHANGES]
 
-Bounds (issue 13): every explorer's p90 paint time at most ``FLOOR_MARGIN_S`` above the
-floor's p90, and at most ``KERNEL_GOAL_S`` in the kernel per change (p50).
+Bounds (issue 13): every explorer's p90 paint time at most ``FLOOR_MARGIN_S`` above its
+floor's p90, and at most ``KERNEL_GOAL_S`` in the kernel per change (p50). The table also
+gives the floor's own kernel time: what sending a blank figure costs at that moment.
 """
 
 from __future__ import annotations
@@ -113,16 +117,22 @@ EXPLORERS = [
     ("wavefront", "widgets.wavefront_explorer()", "goal x", "wave-front (06): goal x"),
 ]
 
-# In the page: time from a key press to the next figure painted in cell ``index``.
+# In the page: watch cell ``index``, timing each key press made while it is the active cell
+# (``window.__benchActive``) to the next figure painted in it.
 _WATCH_JS = """([index]) => {
   const cell = document.querySelectorAll('.jp-NotebookPanel .jp-Notebook .jp-Cell')[index];
   const area = cell.querySelector('.jp-Cell-outputArea');
-  if (window.__benchObserver) window.__benchObserver.disconnect();
-  const rec = {t0: null, times: [], last: null};
-  window.__bench = rec;
+  window.__benches = window.__benches || {};
+  const old = window.__benches[index];
+  if (old && old.observer) old.observer.disconnect();
+  const rec = {t0: null, times: [], last: null, observer: null};
+  window.__benches[index] = rec;
   if (!window.__benchKeys) {
     window.__benchKeys = true;
-    document.addEventListener('keydown', () => { window.__bench.t0 = performance.now(); }, true);
+    document.addEventListener('keydown', () => {
+      const active = window.__benches[window.__benchActive];
+      if (active) active.t0 = performance.now();
+    }, true);
   }
   const figure = () => {
     const imgs = [...area.querySelectorAll('img')].filter(e => !e.closest('.widget-slider'));
@@ -141,16 +151,17 @@ _WATCH_JS = """([index]) => {
       () => rec.times.push(performance.now() - t0)));
     img.decode().then(done, done);
   };
-  window.__benchObserver = new MutationObserver(check);
-  window.__benchObserver.observe(area, {subtree: true, childList: true, attributes: true,
-                                        attributeFilter: ['src']});
+  rec.observer = new MutationObserver(check);
+  rec.observer.observe(area, {subtree: true, childList: true, attributes: true,
+                              attributeFilter: ['src']});
   return rec.last !== null;
 }"""
 
 
-# In the page: resolves true once change ``n`` has been painted, false after ``ms``.
-_WAIT_JS = """([n, ms]) => new Promise(resolve => {
-  const rec = window.__bench;
+# In the page: resolves true once change ``n`` of cell ``index`` has been painted, false
+# after ``ms``.
+_WAIT_JS = """([index, n, ms]) => new Promise(resolve => {
+  const rec = window.__benches[index];
   const start = performance.now();
   const tick = () => {
     if (rec.times.length > n) resolve(true);
@@ -161,9 +172,20 @@ _WAIT_JS = """([n, ms]) => new Promise(resolve => {
 })"""
 
 
+def _cells() -> list[tuple[str, str, str, str]]:
+    """The notebook's explorer cells, in order: each explorer after a floor of its own
+    (``floor:<name>``), so the two are on the screen together and measured alternately."""
+    floor = EXPLORERS[0]
+    out = []
+    for name, build, description, label in EXPLORERS[1:]:
+        out.append((f"floor:{name}", floor[1], floor[2], floor[3]))
+        out.append((name, build, description, label))
+    return out
+
+
 def _notebook() -> dict:
     cells = [{"cell_type": "code", "source": _SETUP, "metadata": {}, "outputs": []}]
-    for name, build, _, _ in EXPLORERS:
+    for name, build, _, _ in _cells():
         src = f"timed({build}, {name!r})"
         cells.append({"cell_type": "code", "source": src, "metadata": {}, "outputs": []})
     for c in cells:
@@ -183,27 +205,49 @@ def _handle(page, index: int, description: str):
     )
     labels = [t.strip() for t in slider.locator(".widget-label").all_inner_texts()]
     k = labels.index(description)
-    return slider.nth(k).locator(".noUi-handle")
+    return slider.nth(k).locator(".noUi-handle").element_handle()
 
 
-def _measure(page, index: int, description: str, changes: int) -> tuple[list[float], int]:
-    handle = _handle(page, index, description)
-    handle.scroll_into_view_if_needed()
-    if not page.evaluate(_WATCH_JS, [index]):
-        raise RuntimeError(f"cell {index}: no figure to watch")
+def _press(page, index: int, handle) -> bool:
+    """One change of the slider ``handle`` in cell ``index``; False if no figure came."""
+    page.evaluate("(i) => { window.__benchActive = i; }", index)
     handle.focus()
+    at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
+    n = page.evaluate("(i) => window.__benches[i].times.length", index)
+    page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+    # wait inside the page (no round trip to it every few ms: the waiting must not load
+    # the two cores that the kernel, the server and the browser share)
+    ok = page.evaluate(_WAIT_JS, [index, n, 15000])
+    if not ok:
+        page.evaluate("(i) => { window.__benches[i].t0 = null; }", index)
+    page.wait_for_timeout(60)  # let the kernel finish the change before the next
+    return ok
+
+
+def _measure(
+    page, index: int, description: str, changes: int, floor: tuple[int, str] | None = None
+) -> tuple[list[float], int, list[float]]:
+    """``changes`` changes of one slider: its paint times (s) and missed changes, and, with
+    ``floor=(index, description)``, as many changes of the floor's slider, alternating
+    with them, and the floor's paint times (the machine's speed drifts within minutes:
+    alternating gives each explorer a floor measured under the same conditions)."""
+    cells = [(index, _handle(page, index, description))]
+    if floor is not None:
+        cells.insert(0, (floor[0], _handle(page, *floor)))
+    for i, handle in cells:
+        handle.scroll_into_view_if_needed()
+        if not page.evaluate(_WATCH_JS, [i]):
+            raise RuntimeError(f"cell {i}: no figure to watch")
     missed = 0
     for _ in range(changes):
-        at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
-        n = page.evaluate("() => window.__bench.times.length")
-        page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
-        # wait inside the page (no round trip to it every few ms: the waiting must not load
-        # the two cores that the kernel, the server and the browser share)
-        if not page.evaluate(_WAIT_JS, [n, 15000]):
-            missed += 1
-            page.evaluate("() => { window.__bench.t0 = null; }")
-        page.wait_for_timeout(60)  # let the kernel finish the change before the next
-    return [t / 1e3 for t in page.evaluate("() => window.__bench.times")], missed
+        for i, handle in cells:
+            ok = _press(page, i, handle)
+            missed += i == index and not ok
+    times = page.evaluate("() => Object.fromEntries(Object.entries(window.__benches)"
+                          ".map(([k, r]) => [k, r.times]))")  # fmt: skip
+    paint = [t / 1e3 for t in times[str(index)]]
+    floor_paint = [t / 1e3 for t in times[str(floor[0])]] if floor is not None else []
+    return paint, missed, floor_paint
 
 
 def _kernel_times(path: Path, phase: str = "s") -> dict[str, list[float]]:
@@ -218,7 +262,8 @@ def _kernel_times(path: Path, phase: str = "s") -> dict[str, list[float]]:
 
 
 def measure(changes: int = CHANGES) -> list[dict]:
-    """One run: the rows as dicts of p50/p90 (seconds) for paint and kernel."""
+    """One run: per explorer its paint and kernel times (seconds) and those of its floor,
+    measured alternately; first a row of all the floors' changes together."""
     results = []
     with bh.Session() as s:
         rel = "bench/widgets_bench.ipynb"
@@ -226,7 +271,8 @@ def measure(changes: int = CHANGES) -> list[dict]:
         dest = s.server.root / rel
         dest.parent.mkdir(parents=True)
         dest.write_text(json.dumps(nb))
-        page = s.new_page()
+        # tall enough to show an explorer and its floor together
+        page = s.new_page(height=1600)
         bh.open_notebook(page, s.server, rel, len(nb["cells"]))
         cells = bh.run_all(page, nb, bh.RUN_TIMEOUT)
         problems = bh.output_problems(nb, cells)
@@ -234,12 +280,24 @@ def measure(changes: int = CHANGES) -> list[dict]:
             raise RuntimeError("\n".join(problems))
         log = dest.parent / LOG
         page.wait_for_timeout(1000)
-        for k, (name, _, description, label) in enumerate(EXPLORERS):
-            before = len(_kernel_times(log).get(name, []))
-            paint, missed = _measure(page, k + 1, description, changes)
+        layout = _cells()
+        for k in range(1, len(layout), 2):
+            name, _, description, label = layout[k]
+            floor_name, _, floor_description, _ = layout[k - 1]
+            page.locator(".jp-NotebookPanel .jp-Notebook .jp-Cell").nth(k).evaluate(
+                "e => e.scrollIntoView({block: 'start'})"
+            )  # the floor's cell at the top, the explorer's under it
+            before = {n: len(_kernel_times(log).get(n, [])) for n in (name, floor_name)}
+            paint, missed, floor_paint = _measure(
+                page, k + 1, description, changes, floor=(k, floor_description)
+            )
             page.wait_for_timeout(300)
-            kernel = _kernel_times(log).get(name, [])[before:]
-            phases = {p: _kernel_times(log, p).get(name, [])[before:] for p in PHASES}
+            kernel = _kernel_times(log).get(name, [])[before[name] :]
+            floor_kernel = _kernel_times(log).get(floor_name, [])[before[floor_name] :]
+            phases = {p: _kernel_times(log, p).get(name, [])[before[name] :] for p in PHASES}
+            floor_phases = {
+                p: _kernel_times(log, p).get(floor_name, [])[before[floor_name] :] for p in PHASES
+            }
             results.append(
                 {
                     "name": name,
@@ -248,10 +306,21 @@ def measure(changes: int = CHANGES) -> list[dict]:
                     "kernel": kernel,
                     "phases": phases,
                     "missed": missed,
+                    "floor_paint": floor_paint,
+                    "floor_kernel": floor_kernel,
+                    "floor_phases": floor_phases,
                 }
             )
         s.server.shutdown_kernels()
-    return results
+    floor = {
+        "name": "floor",
+        "label": EXPLORERS[0][3],
+        "paint": [t for r in results for t in r["floor_paint"]],
+        "kernel": [t for r in results for t in r["floor_kernel"]],
+        "phases": {p: [t for r in results for t in r["floor_phases"][p]] for p in PHASES},
+        "missed": 0,
+    }
+    return [floor, *results]
 
 
 def _p(xs: list[float], q: float) -> float:
@@ -259,23 +328,27 @@ def _p(xs: list[float], q: float) -> float:
 
 
 def table(results: list[dict]) -> str:
-    floor = next(r for r in results if r["name"] == "floor")
-    f90 = _p(floor["paint"], 90)
+    """The bounds' table: each explorer's paint p90 against its own floor's (measured
+    alternately with it), and its kernel time; the floor row pools every floor's changes."""
     lines = [
-        "| explorer: slider | n | paint p50 / p90 (ms) | p90 above floor (ms) "
-        "| kernel p50 / p90 (ms) | verdict |",
-        "| --- | ---: | ---: | ---: | ---: | --- |",
+        "| explorer: slider | n | paint p50 / p90 (ms) | its floor's p90 (ms) "
+        "| p90 above floor (ms) | kernel p50 / p90 (ms) | its floor's kernel p50 (ms) "
+        "| verdict |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |",
     ]
     for r in results:
         p50, p90 = _p(r["paint"], 50), _p(r["paint"], 90)
         k50, k90 = _p(r["kernel"], 50), _p(r["kernel"], 90)
+        is_floor = r["name"] == "floor"
+        f90 = p90 if is_floor else _p(r["floor_paint"], 90)
+        fk50 = k50 if is_floor else _p(r["floor_kernel"], 50)
         above = p90 - f90
-        ok = r["name"] == "floor" or (above <= FLOOR_MARGIN_S and k50 <= KERNEL_GOAL_S)
+        ok = is_floor or (above <= FLOOR_MARGIN_S and k50 <= KERNEL_GOAL_S)
         miss = f", {r['missed']} missed" if r["missed"] else ""
         lines.append(
             f"| {r['label']} | {len(r['paint'])}{miss} | {p50 * 1e3:.0f} / {p90 * 1e3:.0f} "
-            f"| {above * 1e3:+.0f} | {k50 * 1e3:.1f} / {k90 * 1e3:.1f} "
-            f"| {'' if r['name'] == 'floor' else ('ok' if ok else 'SLOW')} |"
+            f"| {f90 * 1e3:.0f} | {above * 1e3:+.0f} | {k50 * 1e3:.1f} / {k90 * 1e3:.1f} "
+            f"| {fk50 * 1e3:.1f} | {'' if is_floor else ('ok' if ok else 'SLOW')} |"
         )
     return "\n".join(lines)
 
@@ -306,17 +379,17 @@ def run() -> tuple[str, list[Row]]:
     print(table(results))
     print()
     print(phase_table(results))
-    floor = next(r for r in results if r["name"] == "floor")
     rows = []
     for r in results:
+        f = r if r["name"] == "floor" else {"paint": r["floor_paint"]}
         rows.append(
             Row(
                 r["label"],
                 _p(r["paint"], 50),
-                "floor",
-                _p(floor["paint"], 50),
+                "its floor",
+                _p(f["paint"], 50),
                 f"p90 {_p(r['paint'], 90) * 1e3:.0f} ms "
-                f"(floor {_p(floor['paint'], 90) * 1e3:.0f}); "
+                f"(its floor {_p(f['paint'], 90) * 1e3:.0f}); "
                 f"kernel p50 {_p(r['kernel'], 50) * 1e3:.1f} ms",
             )
         )
