@@ -242,9 +242,10 @@ class _FieldExplorer(Explorer):
         zs = rel[np.ix_(self.idx_surface, self.idx_surface)]
         self.surface.show(self.ax3, self.aa, self.bb, zs)
         zc = rel[np.ix_(self.idx_contour, self.idx_contour)]
-        levels = LEVELS[LEVELS > zc.min()]
+        above = LEVELS > zc.min()
+        levels = LEVELS[above]
         self.contours.set_paths(_contour_paths(self.a_c, self.b_c, zc.T, levels))
-        self.contours.set_edgecolor(self.level_colors[LEVELS > zc.min()])
+        self.contours.set_edgecolor(self.level_colors[above])
         self.contour_levels = levels
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
