@@ -108,7 +108,7 @@ class Floor(widgets.Explorer):
 
 #: (cell name, builder expression, slider description, label in the table)
 EXPLORERS = [
-    ("floor", "Floor()", "floor", "floor (blank PNG, same size)"),
+    ("floor", "Floor()", "floor", "floor (blank image, same size)"),
     ("arm", "widgets.arm_explorer()", "alpha (deg)", "arm (01): alpha"),
     ("cspace", "widgets.cspace_explorer()", "radius", "C-space (02): radius"),
     ("cspace_pose", "widgets.cspace_explorer()", "pose alpha (deg)", "C-space (02): pose alpha"),
@@ -225,15 +225,14 @@ def _press(page, index: int, handle) -> bool:
 
 
 def _measure(
-    page, index: int, description: str, changes: int, floor: tuple[int, str] | None = None
+    page, explorer: tuple[int, str], floor: tuple[int, str], changes: int
 ) -> tuple[list[float], int, list[float]]:
-    """``changes`` changes of one slider: its paint times (s) and missed changes, and, with
-    ``floor=(index, description)``, as many changes of the floor's slider, alternating
-    with them, and the floor's paint times (the machine's speed drifts within minutes:
-    alternating gives each explorer a floor measured under the same conditions)."""
-    cells = [(index, _handle(page, index, description))]
-    if floor is not None:
-        cells.insert(0, (floor[0], _handle(page, *floor)))
+    """``changes`` changes of an explorer's slider and as many of its floor's, alternating
+    (the machine's speed drifts within minutes: alternating gives each explorer a floor
+    measured under the same conditions); each given as ``(cell index, slider description)``.
+    The explorer's paint times (s), how many of its changes brought no figure, and the
+    floor's paint times."""
+    cells = [(i, _handle(page, i, description)) for i, description in (floor, explorer)]
     for i, handle in cells:
         handle.scroll_into_view_if_needed()
         if not page.evaluate(_WATCH_JS, [i]):
@@ -241,23 +240,24 @@ def _measure(
     missed = 0
     for _ in range(changes):
         for i, handle in cells:
-            ok = _press(page, i, handle)
-            missed += i == index and not ok
+            if not _press(page, i, handle) and i == explorer[0]:
+                missed += 1
     times = page.evaluate("() => Object.fromEntries(Object.entries(window.__benches)"
                           ".map(([k, r]) => [k, r.times]))")  # fmt: skip
-    paint = [t / 1e3 for t in times[str(index)]]
-    floor_paint = [t / 1e3 for t in times[str(floor[0])]] if floor is not None else []
+    paint, floor_paint = ([t / 1e3 for t in times[str(i)]] for i in (explorer[0], floor[0]))
     return paint, missed, floor_paint
 
 
-def _kernel_times(path: Path, phase: str = "s") -> dict[str, list[float]]:
-    """Per explorer, the kernel's time of every update (``phase="s"``), or of one of its
-    phases (``"compute"``, ``"draw"``, ``"encode"``; what is left is sending the image)."""
-    out: dict[str, list[float]] = {}
+def _kernel_times(path: Path, name: str, start: int = 0) -> dict[str, list[float]]:
+    """The kernel's times of explorer ``name``'s updates, from the ``start``-th on: of the
+    whole update (``"s"``) and of each phase (``"compute"``, ``"draw"``, ``"encode"``; what
+    is left is sending the image)."""
+    out: dict[str, list[float]] = {key: [] for key in ("s", *PHASES)}
     if path.exists():
-        for line in path.read_text().splitlines():
-            rec = json.loads(line)
-            out.setdefault(rec["name"], []).append(rec.get(phase, 0.0))
+        records = [json.loads(line) for line in path.read_text().splitlines()]
+        for rec in [r for r in records if r["name"] == name][start:]:
+            for key, times in out.items():
+                times.append(rec.get(key, 0.0))
     return out
 
 
@@ -287,28 +287,24 @@ def measure(changes: int = CHANGES) -> list[dict]:
             page.locator(".jp-NotebookPanel .jp-Notebook .jp-Cell").nth(k).evaluate(
                 "e => e.scrollIntoView({block: 'start'})"
             )  # the floor's cell at the top, the explorer's under it
-            before = {n: len(_kernel_times(log).get(n, [])) for n in (name, floor_name)}
+            before = {n: len(_kernel_times(log, n)["s"]) for n in (name, floor_name)}
             paint, missed, floor_paint = _measure(
-                page, k + 1, description, changes, floor=(k, floor_description)
+                page, (k + 1, description), (k, floor_description), changes
             )
             page.wait_for_timeout(300)
-            kernel = _kernel_times(log).get(name, [])[before[name] :]
-            floor_kernel = _kernel_times(log).get(floor_name, [])[before[floor_name] :]
-            phases = {p: _kernel_times(log, p).get(name, [])[before[name] :] for p in PHASES}
-            floor_phases = {
-                p: _kernel_times(log, p).get(floor_name, [])[before[floor_name] :] for p in PHASES
-            }
+            times = _kernel_times(log, name, before[name])
+            floor_times = _kernel_times(log, floor_name, before[floor_name])
             results.append(
                 {
                     "name": name,
                     "label": label,
                     "paint": paint,
-                    "kernel": kernel,
-                    "phases": phases,
+                    "kernel": times.pop("s"),
+                    "phases": times,
                     "missed": missed,
                     "floor_paint": floor_paint,
-                    "floor_kernel": floor_kernel,
-                    "floor_phases": floor_phases,
+                    "floor_kernel": floor_times.pop("s"),
+                    "floor_phases": floor_times,
                 }
             )
         s.server.shutdown_kernels()
