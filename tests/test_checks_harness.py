@@ -440,13 +440,19 @@ def _call_once(answer):
 
 
 def test_kernel_interrupt_stops_a_student_loop_with_a_bare_except(swallower):
+    # The interrupt comes once the student's function runs, not after a fixed wait.
     run = """
+    started = threading.Event()
+    def marked(*args):
+        started.set()
+        return swallow(*args)
     def interrupt():
-        time.sleep(0.5)
+        started.wait(60)
+        time.sleep(0.2)
         import os
         os.kill(os.getpid(), signal.SIGINT)
     threading.Thread(target=interrupt, daemon=True).start()
-    result = check_swallow(swallow)
+    result = check_swallow(marked)
     """
     code = swallower.format(limit=60, run=textwrap.dedent(run).strip().replace("\n", "\n    "))
     out = run_python(code, timeout=120)
@@ -671,18 +677,32 @@ def test_a_check_in_the_main_thread_after_one_in_a_thread_still_stops():
     assert out.stdout.split() == ["failed", "failed", "failed"], out
 
 
-def test_kernel_interrupt_in_a_real_kernel_stops_the_check_and_the_kernel_goes_on():
+def test_kernel_interrupt_in_a_real_kernel_stops_the_check_and_the_kernel_goes_on(tmp_path):
     # What a student does: a check of a function stuck in nested bare excepts, then
-    # Kernel > Interrupt. The verdict says so, and the next cell runs.
+    # Kernel > Interrupt. The verdict says so, and the next cell runs. The interrupt is
+    # sent once the student's function is running (it leaves a mark): a fixed wait raced
+    # the imports on a loaded machine, and an interrupt during an import is not a check's.
     jupyter_client = pytest.importorskip("jupyter_client")
     km, kc = jupyter_client.manager.start_new_kernel(
         kernel_name="python3", env=clean_env(), cwd=str(ROOT)
     )
+    mark = tmp_path / "running"
     try:
-        cell = SWALLOWER.replace("{mechanism}", "").format(limit=60, run="check_swallow(swallow)")
-        cell = textwrap.dedent(cell).split("\nprint(result.state")[0]  # the verdict is shown
-        msg_id = kc.execute(cell)
-        time.sleep(2)
+        setup = SWALLOWER.replace("{mechanism}", "").format(limit=60, run="")
+        setup = textwrap.dedent(setup).split("\nprint(result.state")[0]
+        setup += (
+            "\ndef marked(*args):\n"
+            f"    open({str(mark)!r}, 'w').close()\n"
+            "    return swallow(*args)\n"
+        )
+        reply = kc.execute_interactive(setup, timeout=120)
+        assert reply["content"]["status"] == "ok", reply["content"]
+        msg_id = kc.execute("check_swallow(marked)")  # the verdict is shown
+        deadline = time.monotonic() + 60
+        while not mark.exists():
+            assert time.monotonic() < deadline, "the student's function never started"
+            time.sleep(0.05)
+        time.sleep(0.3)  # well inside the loops
         km.interrupt_kernel()
         shown = []
         while True:
