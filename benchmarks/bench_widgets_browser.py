@@ -79,9 +79,10 @@ def timed(w, name):
 
     def timed_update(*args, **kwargs):
         phases.clear()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         update(*args, **kwargs)
-        rec = {{"name": name, "s": time.perf_counter() - t0, **phases}}
+        rec = {{"name": name, "s": time.perf_counter() - t0, "cpu": time.thread_time() - c0,
+                **phases}}
         LOG.write(json.dumps(rec) + "\\n")
 
     w.update = timed_update
@@ -250,9 +251,9 @@ def _measure(
 
 def _kernel_times(path: Path, name: str, start: int = 0) -> dict[str, list[float]]:
     """The kernel's times of explorer ``name``'s updates, from the ``start``-th on: of the
-    whole update (``"s"``) and of each phase (``"compute"``, ``"draw"``, ``"encode"``; what
-    is left is sending the image)."""
-    out: dict[str, list[float]] = {key: [] for key in ("s", *PHASES)}
+    whole update (``"s"``), its CPU time on the kernel's main thread (``"cpu"``) and each
+    phase (``"compute"``, ``"draw"``, ``"encode"``; what is left is sending the image)."""
+    out: dict[str, list[float]] = {key: [] for key in ("s", "cpu", *PHASES)}
     if path.exists():
         records = [json.loads(line) for line in path.read_text().splitlines()]
         for rec in [r for r in records if r["name"] == name][start:]:
@@ -313,7 +314,7 @@ def measure(changes: int = CHANGES) -> list[dict]:
         "label": EXPLORERS[0][3],
         "paint": [t for r in results for t in r["floor_paint"]],
         "kernel": [t for r in results for t in r["floor_kernel"]],
-        "phases": {p: [t for r in results for t in r["floor_phases"][p]] for p in PHASES},
+        "phases": {p: [t for r in results for t in r["floor_phases"][p]] for p in ("cpu", *PHASES)},
         "missed": 0,
     }
     return [floor, *results]
@@ -350,10 +351,14 @@ def table(results: list[dict]) -> str:
 
 
 def phase_table(results: list[dict]) -> str:
-    """Where the kernel's time goes: p50 of each phase of an update, and of the whole."""
+    """Where the kernel's time goes: p50 of each phase of an update, of the whole, and of
+    the kernel's main thread's CPU time in it (``thread_time``: the update's own work, without
+    the time it waited for a core that Chromium or the server held; the image itself goes
+    out on the kernel's IOPub thread, not counted here)."""
     lines = [
-        "| explorer: slider | compute | draw | encode | the rest (status, send) | kernel |",
-        "| --- | ---: | ---: | ---: | ---: | ---: |",
+        "| explorer: slider | compute | draw | encode | the rest (status, send) | kernel "
+        "| of which on the CPU |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for r in results:
         parts = [_p(r["phases"][p], 50) * 1e3 for p in PHASES]
@@ -361,7 +366,7 @@ def phase_table(results: list[dict]) -> str:
         cells = " | ".join(f"{x:.1f}" for x in parts)
         lines.append(
             f"| {r['label']} | {cells} | {_p(rest, 50) * 1e3:.1f} "
-            f"| {_p(r['kernel'], 50) * 1e3:.1f} |"
+            f"| {_p(r['kernel'], 50) * 1e3:.1f} | {_p(r['phases']['cpu'], 50) * 1e3:.1f} |"
         )
     return "\n".join(lines)
 
