@@ -16,8 +16,10 @@ every floor's changes). In the page, a capturing
 output sees the new figure arrive, waits for it to decode and for two animation frames
 (the second runs after the frame that shows it was painted) and notes the time again. In
 the kernel every ``update`` of the explorer is timed (``perf_counter``, the whole update:
-computation, drawing, image encoding and handing the image to the widget) and written to a
-log file beside the notebook. p50 and p90 of both, per slider, and of its floor's changes.
+computation, drawing, image encoding and handing the image to the widget), with the CPU
+time of the kernel's main thread in it (``thread_time``: on two shared cores the wall time
+also counts waiting for a core), and written to a log file beside the notebook. p50 and p90
+of both, per slider, and of its floor's changes.
 
     python benchmarks/run.py widgets_browser
     python benchmarks/bench_widgets_browser.py [CHANGES]
