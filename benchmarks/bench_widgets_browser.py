@@ -17,9 +17,10 @@ output sees the new figure arrive, waits for it to decode and for two animation 
 (the second runs after the frame that shows it was painted) and notes the time again. In
 the kernel every ``update`` of the explorer is timed (``perf_counter``, the whole update:
 computation, drawing, image encoding and handing the image to the widget), with the CPU
-time of the kernel's main thread in it (``thread_time``: on two shared cores the wall time
-also counts waiting for a core), and written to a log file beside the notebook. p50 and p90
-of both, per slider, and of its floor's changes.
+time of the kernel's main thread in it (``thread_time``) and the time in it that the thread
+was ready to run but waited for a core (on two cores shared with Chromium and the server,
+the wall time is about the sum of the two), and written to a log file beside the notebook.
+p50 and p90 of both, per slider, and of its floor's changes.
 
     python benchmarks/run.py widgets_browser
     python benchmarks/bench_widgets_browser.py [CHANGES]
@@ -49,6 +50,8 @@ FLOOR_MARGIN_S = 0.050
 KERNEL_GOAL_S = 0.030
 LOG = "bench_kernel.jsonl"
 PHASES = ("compute", "draw", "encode")
+#: what the log gives of each update besides its wall time ``"s"``
+MEASURES = ("cpu", "wait", *PHASES)
 
 _SETUP = f"""\
 import json, time
@@ -59,6 +62,15 @@ from matplotlib.figure import Figure
 from course_lib import widgets
 
 LOG = open({LOG!r}, "a", buffering=1)
+
+
+def waited():
+    # seconds this thread has spent ready to run, waiting for a core (Linux)
+    try:
+        with open("/proc/thread-self/schedstat") as f:
+            return int(f.read().split()[1]) / 1e9
+    except (OSError, IndexError, ValueError):
+        return float("nan")
 
 
 def timed(w, name):
@@ -81,10 +93,10 @@ def timed(w, name):
 
     def timed_update(*args, **kwargs):
         phases.clear()
-        t0, c0 = time.perf_counter(), time.thread_time()
+        t0, c0, w0 = time.perf_counter(), time.thread_time(), waited()
         update(*args, **kwargs)
         rec = {{"name": name, "s": time.perf_counter() - t0, "cpu": time.thread_time() - c0,
-                **phases}}
+                "wait": waited() - w0, **phases}}
         LOG.write(json.dumps(rec) + "\\n")
 
     w.update = timed_update
@@ -253,14 +265,16 @@ def _measure(
 
 def _kernel_times(path: Path, name: str, start: int = 0) -> dict[str, list[float]]:
     """The kernel's times of explorer ``name``'s updates, from the ``start``-th on: of the
-    whole update (``"s"``), its CPU time on the kernel's main thread (``"cpu"``) and each
-    phase (``"compute"``, ``"draw"``, ``"encode"``; what is left is sending the image)."""
-    out: dict[str, list[float]] = {key: [] for key in ("s", "cpu", *PHASES)}
+    whole update (``"s"``), its CPU time on the kernel's main thread (``"cpu"``), the time
+    that thread waited, ready to run, for a core (``"wait"``; NaN where the system does not
+    say) and each phase (``"compute"``, ``"draw"``, ``"encode"``; what is left is sending
+    the image)."""
+    out: dict[str, list[float]] = {key: [] for key in ("s", *MEASURES)}
     if path.exists():
         records = [json.loads(line) for line in path.read_text().splitlines()]
         for rec in [r for r in records if r["name"] == name][start:]:
             for key, times in out.items():
-                times.append(rec.get(key, 0.0))
+                times.append(rec.get(key, float("nan") if key == "wait" else 0.0))
     return out
 
 
@@ -316,7 +330,7 @@ def measure(changes: int = CHANGES) -> list[dict]:
         "label": EXPLORERS[0][3],
         "paint": [t for r in results for t in r["floor_paint"]],
         "kernel": [t for r in results for t in r["floor_kernel"]],
-        "phases": {p: [t for r in results for t in r["floor_phases"][p]] for p in ("cpu", *PHASES)},
+        "phases": {p: [t for r in results for t in r["floor_phases"][p]] for p in MEASURES},
         "missed": 0,
     }
     return [floor, *results]
@@ -354,13 +368,14 @@ def table(results: list[dict]) -> str:
 
 def phase_table(results: list[dict]) -> str:
     """Where the kernel's time goes: p50 of each phase of an update, of the whole, and of
-    the kernel's main thread's CPU time in it (``thread_time``: the update's own work, without
-    the time it waited for a core that Chromium or the server held; the image itself goes
-    out on the kernel's IOPub thread, not counted here)."""
+    the kernel's main thread's CPU time in it (``thread_time``: the update's own work) and of
+    the time in it that the thread was ready to run but waited for a core that Chromium or
+    the server held (the run-queue delay of ``/proc/thread-self/schedstat``). The image
+    itself goes out on the kernel's IOPub thread, not counted here."""
     lines = [
         "| explorer: slider | compute | draw | encode | the rest (status, send) | kernel "
-        "| of which on the CPU |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| of which on the CPU | of which waiting for a core |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for r in results:
         parts = [_p(r["phases"][p], 50) * 1e3 for p in PHASES]
@@ -368,7 +383,8 @@ def phase_table(results: list[dict]) -> str:
         cells = " | ".join(f"{x:.1f}" for x in parts)
         lines.append(
             f"| {r['label']} | {cells} | {_p(rest, 50) * 1e3:.1f} "
-            f"| {_p(r['kernel'], 50) * 1e3:.1f} | {_p(r['phases']['cpu'], 50) * 1e3:.1f} |"
+            f"| {_p(r['kernel'], 50) * 1e3:.1f} | {_p(r['phases']['cpu'], 50) * 1e3:.1f} "
+            f"| {_p(r['phases']['wait'], 50) * 1e3:.1f} |"
         )
     return "\n".join(lines)
 
