@@ -23,7 +23,14 @@ the wall time is about the sum of the two), and written to a log file beside the
 p50 and p90 of both, per slider, and of its floor's changes.
 
     python benchmarks/run.py widgets_browser
-    python benchmarks/bench_widgets_browser.py [CHANGES]
+    python benchmarks/bench_widgets_browser.py [CHANGES] [--own-core]
+
+With ``--own-core`` the kernel runs on a core of its own and everything else (JupyterLab's
+server, Chromium, Playwright, this script) on the others, as on a JupyterHub, where the
+kernel runs on a server and the browser on the student's machine. Without it the kernel
+shares this machine's cores with a browser that paints in software; the phase table then
+shows how much of each update the kernel spent waiting for a core. Under ``run.py``,
+``COURSE_BENCH_OWN_CORE=1`` does the same (and ``COURSE_BENCH_CHANGES`` sets ``CHANGES``).
 
 Bounds (issue 13): every explorer's p90 paint time at most ``FLOOR_MARGIN_S`` above its
 floor's p90, and at most ``KERNEL_GOAL_S`` in the kernel per change (p50). The table also
@@ -49,12 +56,13 @@ CHANGES = 24
 FLOOR_MARGIN_S = 0.050
 KERNEL_GOAL_S = 0.030
 LOG = "bench_kernel.jsonl"
+PID = "bench_kernel.pid"
 PHASES = ("compute", "draw", "encode")
 #: what the log gives of each update besides its wall time ``"s"``
 MEASURES = ("cpu", "wait", *PHASES)
 
 _SETUP = f"""\
-import json, time
+import json, os, time
 import ipywidgets as W
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -62,6 +70,8 @@ from matplotlib.figure import Figure
 from course_lib import widgets
 
 LOG = open({LOG!r}, "a", buffering=1)
+with open({PID!r}, "w") as f:
+    f.write(str(os.getpid()))
 
 
 def waited():
@@ -278,9 +288,52 @@ def _kernel_times(path: Path, name: str, start: int = 0) -> dict[str, list[float
     return out
 
 
-def measure(changes: int = CHANGES) -> list[dict]:
+def _descendants(root: int) -> list[int]:
+    """``root`` and every process under it (Linux ``/proc``)."""
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue  # gone meanwhile
+        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    out, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        out.append(pid)
+        todo.extend(children.get(pid, []))
+    return out
+
+
+def _pin(pids: list[int], cpus: set[int]) -> None:
+    """Every thread of ``pids`` onto ``cpus`` (threads and processes started later inherit
+    it from the thread that starts them)."""
+    for pid in pids:
+        for task in Path(f"/proc/{pid}/task").glob("*"):
+            try:
+                os.sched_setaffinity(int(task.name), cpus)
+            except OSError:
+                pass  # a thread that ended meanwhile
+
+
+def own_core(kernel: int) -> str:
+    """Give the kernel a core of its own, as on a JupyterHub (the kernel on a server, the
+    browser on the student's machine): the kernel's process on the last core this process
+    may use, everything else this benchmark started (server, Chromium, Playwright, itself)
+    on the others. Returns a sentence saying what was done."""
+    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    if len(cpus) < 2:
+        return "not pinned: one core only"
+    kernel_tree = set(_descendants(kernel))
+    _pin([p for p in _descendants(os.getpid()) if p not in kernel_tree], set(cpus[:-1]))
+    _pin(sorted(kernel_tree), {cpus[-1]})
+    return f"the kernel on core {cpus[-1]}, the browser, server and harness on {cpus[:-1]}"
+
+
+def measure(changes: int = CHANGES, *, pin: bool = False) -> list[dict]:
     """One run: per explorer its paint and kernel times (seconds) and those of its floor,
-    measured alternately; first a row of all the floors' changes together."""
+    measured alternately; first a row of all the floors' changes together. ``pin``: the
+    kernel on a core of its own (:func:`own_core`)."""
     results = []
     with bh.Session() as s:
         rel = "bench/widgets_bench.ipynb"
@@ -296,6 +349,8 @@ def measure(changes: int = CHANGES) -> list[dict]:
         if problems:
             raise RuntimeError("\n".join(problems))
         log = dest.parent / LOG
+        if pin:
+            print(own_core(int((dest.parent / PID).read_text())))
         page.wait_for_timeout(1000)
         layout = _cells()
         for k in range(1, len(layout), 2):
@@ -392,7 +447,10 @@ def phase_table(results: list[dict]) -> str:
 def run() -> tuple[str, list[Row]]:
     title = "Explorers in Chromium: key press to painted figure (p50), floor in the same run"
     try:
-        results = measure(int(os.environ.get("COURSE_BENCH_CHANGES", CHANGES)))
+        results = measure(
+            int(os.environ.get("COURSE_BENCH_CHANGES", CHANGES)),
+            pin=os.environ.get("COURSE_BENCH_OWN_CORE", "") not in ("", "0"),
+        )
     except (RuntimeError, ImportError) as exc:
         return f"{title}: not run ({exc})", []
     print(table(results))
@@ -416,8 +474,9 @@ def run() -> tuple[str, list[Row]]:
 
 
 if __name__ == "__main__":
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else CHANGES
-    res = measure(n)
+    args = [a for a in sys.argv[1:] if a != "--own-core"]
+    n = int(args[0]) if args else CHANGES
+    res = measure(n, pin="--own-core" in sys.argv[1:])
     print(table(res))
     print()
     print(phase_table(res))
