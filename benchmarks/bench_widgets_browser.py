@@ -445,12 +445,11 @@ def phase_table(results: list[dict]) -> str:
 
 
 def run() -> tuple[str, list[Row]]:
+    pin = os.environ.get("COURSE_BENCH_OWN_CORE", "") not in ("", "0")
     title = "Explorers in Chromium: key press to painted figure (p50), floor in the same run"
+    title += ", the kernel on a core of its own" if pin else ", all on shared cores"
     try:
-        results = measure(
-            int(os.environ.get("COURSE_BENCH_CHANGES", CHANGES)),
-            pin=os.environ.get("COURSE_BENCH_OWN_CORE", "") not in ("", "0"),
-        )
+        results = measure(int(os.environ.get("COURSE_BENCH_CHANGES", CHANGES)), pin=pin)
     except (RuntimeError, ImportError) as exc:
         return f"{title}: not run ({exc})", []
     print(table(results))
