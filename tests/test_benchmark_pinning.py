@@ -60,9 +60,22 @@ def test_descendants_are_the_process_and_everything_under_it():
         _kill(child)
 
 
+def _affinities() -> dict[int, set[int]]:
+    """The CPU affinity of every thread of this process and of everything under it (the
+    browser tests' server and Chromium may still be running)."""
+    out = {}
+    for pid in bench._descendants(os.getpid()):
+        for task in Path(f"/proc/{pid}/task").glob("*"):
+            try:
+                out[int(task.name)] = os.sched_getaffinity(int(task.name))
+            except OSError:
+                pass
+    return out
+
+
 def test_own_core_puts_the_kernel_tree_alone_on_the_last_core():
-    before = os.sched_getaffinity(0)
-    cpus = sorted(before)
+    before = _affinities()
+    cpus = sorted(os.sched_getaffinity(0))
     kernel, other = _tree(), subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
     try:
         said = bench.own_core(kernel.pid)
@@ -72,6 +85,10 @@ def test_own_core_puts_the_kernel_tree_alone_on_the_last_core():
         assert os.sched_getaffinity(other.pid) == set(cpus[:-1])
         assert os.sched_getaffinity(0) == set(cpus[:-1])
     finally:
-        bench._pin([os.getpid()], before)  # every thread of this process back
+        for tid, cpus_before in before.items():  # every thread as it was
+            try:
+                os.sched_setaffinity(tid, cpus_before)
+            except OSError:
+                pass  # ended meanwhile
         for p in (kernel, other):
             _kill(p)
