@@ -18,6 +18,9 @@ The drawers live in four modules, all re-exported here (``plotting.draw_x`` work
 * :mod:`.field`: potential fields (``draw_field``, ``clip_potential``);
 * :mod:`.paths`: paths and their lengths (``draw_path``, ``path_deg_for_plot``,
   ``draw_path_workspace``, ``animate_path``, ``draw_length_bars``).
+
+The figures of notebook 08 (the three-link arm, its C-space slices, roadmaps, wave
+contours) are in :mod:`.three_link` (``plotting.three_link.draw_x``), not re-exported here.
 """
 
 from __future__ import annotations

@@ -42,6 +42,7 @@ from .arm import arm_explorer
 from .cspace import cspace_explorer
 from .field import field_explorer
 from .planners import descent_explorer, wavefront_explorer
+from .roadmap import roadmap_explorer
 
 __all__ = [
     "DPI",
@@ -53,5 +54,6 @@ __all__ = [
     "descent_explorer",
     "field_explorer",
     "pixel_to_data",
+    "roadmap_explorer",
     "wavefront_explorer",
 ]

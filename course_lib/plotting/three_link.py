@@ -16,9 +16,9 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from numpy.typing import ArrayLike
 
-from . import plotting as P
-from .arm3 import Arm3, CSpace3
-from .roadmap import Roadmap
+from ..arm3 import Arm3, CSpace3
+from ..roadmap import Roadmap
+from . import _style as P
 
 __all__ = [
     "draw_wave_contours",

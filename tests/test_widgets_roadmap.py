@@ -11,8 +11,8 @@ import numpy as np
 from course_lib import scenarios
 from course_lib.paths import collision_test
 from course_lib.roadmap import build_roadmap
-from course_lib.roadmap_explorer import roadmap_explorer
 from course_lib.wavefront import first_collision
+from course_lib.widgets import roadmap_explorer
 
 
 def png_of(w) -> bytes:

@@ -13,7 +13,7 @@ import pytest  # noqa: E402
 from course_lib import scenarios  # noqa: E402
 from course_lib.arm3 import ARM3, GOAL3, START3, build_cspace3  # noqa: E402
 from course_lib.paths import collision_test  # noqa: E402
-from course_lib.plotting3 import (  # noqa: E402
+from course_lib.plotting.three_link import (  # noqa: E402
     _segments_deg,
     draw_arm3,
     draw_cspace3_slice,

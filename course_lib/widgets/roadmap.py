@@ -1,6 +1,6 @@
 """The roadmap explorer of notebook 08: samples, neighbours, radius and seed of a PRM.
 
-Built on :class:`course_lib.widgets.Explorer` (controls, a status line, one figure redrawn
+Built on :class:`Explorer` (controls, a status line, one figure redrawn
 in place). Left: the C-space of the chosen set-up with the roadmap's nodes and edges and
 the path it finds, shortened or not; right: the room with the tip's trace and the arm at
 both ends. Every reported path is re-checked densely and the status line says so.
@@ -15,13 +15,13 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from . import plotting as P
-from . import scenarios
-from .paths import collision_test, joint_length, shortcut, tip_travel
-from .plotting3 import draw_roadmap
-from .roadmap import Roadmap, build_roadmap
-from .wavefront import first_collision
-from .widgets import Explorer
+from .. import plotting as P
+from .. import scenarios
+from ..paths import collision_test, joint_length, shortcut, tip_travel
+from ..plotting.three_link import draw_roadmap
+from ..roadmap import Roadmap, build_roadmap
+from ..wavefront import first_collision
+from ._base import Explorer
 
 __all__ = ["roadmap_explorer"]
 
