@@ -2,7 +2,7 @@
 
 Each row sets one control of an explorer built with its defaults (the scenario's default
 resolution) to a new value; that runs the explorer's update: the library call, the artist
-updates and the full redraw of the figure to the PNG that the notebook shows (which
+updates and the full redraw of the figure to the JPEG that the notebook shows (which
 includes ``fig.canvas.draw()``). Slider values are never repeated, and before a toggle's
 change the scenarios module's field cache is cleared, so no cache answers for the control
 that changed. (A field that does not depend on it, as for a new start, comes from the cache,
@@ -43,6 +43,9 @@ CASES = [
     ("descent", "zeta", "new field and descent", None),
     ("wavefront", "goal_x", "wave and path to a new goal", np.arange(45.0, 75.0, 1.5)),
     ("wavefront", "start_x", "path from a new start", np.arange(15.0, 25.0, 0.5)),
+    ("roadmap", "samples", "new nodes, edges tested, query", range(210, 600, 10)),
+    ("roadmap", "k", "neighbours: edges and query", range(1, 21)),
+    ("roadmap", "radius_deg", "radius: edges and query", range(65, 181, 5)),
 ]
 
 BUILDERS = {
@@ -51,6 +54,7 @@ BUILDERS = {
     "field": widgets.field_explorer,
     "descent": widgets.descent_explorer,
     "wavefront": widgets.wavefront_explorer,
+    "roadmap": widgets.roadmap_explorer,
 }
 
 
@@ -72,9 +76,12 @@ def _clear_field_cache() -> None:
         clear()
 
 
-def run() -> tuple[str, list[Row]]:
+def run(only: str = "") -> tuple[str, list[Row]]:
+    """Time every case, or only those of the explorer named ``only``."""
     rows = []
     for explorer, name, what, values in CASES:
+        if only and explorer != only:
+            continue
         w = BUILDERS[explorer]()
         seq = itertools.cycle(_values(w, name, values))
 
@@ -107,6 +114,8 @@ def run() -> tuple[str, list[Row]]:
 
 
 if __name__ == "__main__":
+    import sys
+
     from _timing import print_table
 
-    print_table(*run())
+    print_table(*run(sys.argv[1] if len(sys.argv) > 1 else ""))

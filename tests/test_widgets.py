@@ -15,6 +15,7 @@ from matplotlib import colors  # noqa: E402
 from course_lib import Arm, Circle, build_cspace, scenarios, widgets  # noqa: E402
 from course_lib import plotting as P  # noqa: E402
 from course_lib.wavefront import wavefront  # noqa: E402
+from course_lib.widgets._compositor import JPEG_QUALITY  # noqa: E402
 from course_lib.widgets.field import LEVELS  # noqa: E402
 
 SC = scenarios.DEFAULT
@@ -763,7 +764,7 @@ def test_the_sent_jpeg_is_that_of_the_canvas_without_its_alpha():
     w = widgets.descent_explorer()
     w.draw()
     buf = io.BytesIO()
-    w._rgb().save(buf, format="jpeg", quality=widgets._base.JPEG_QUALITY, subsampling=0)
+    w.compositor.rgb().save(buf, format="jpeg", quality=JPEG_QUALITY, subsampling=0)
     assert w.encoded() == buf.getvalue()
 
 
@@ -771,7 +772,7 @@ def test_the_sent_image_is_the_canvas_without_its_alpha():
     w = widgets.arm_explorer()
     w.draw()
     rgba = np.asarray(w.fig.canvas.buffer_rgba())
-    np.testing.assert_array_equal(np.asarray(w._rgb()), rgba[..., :3])
+    np.testing.assert_array_equal(np.asarray(w.compositor.rgb()), rgba[..., :3])
 
 
 # ------------------------------------------------ images painted straight into the canvas
@@ -780,14 +781,14 @@ def _pixels_both_ways(w: widgets.Explorer) -> tuple[np.ndarray, np.ndarray]:
     w.invalidate()
     w.draw()
     fast = np.asarray(w.fig.canvas.buffer_rgba()).copy()
-    paint = w._paint
-    w._paint = lambda image: False
+    c = w.compositor
+    c.paint = lambda image: False
     try:
         w.invalidate()
         w.draw()
         slow = np.asarray(w.fig.canvas.buffer_rgba()).copy()
     finally:
-        w._paint = paint
+        del c.paint  # the class's own method again
     return fast, slow
 
 
@@ -803,7 +804,7 @@ def test_cspace_image_painted_is_matplotlibs_at_every_resolution():
         np.testing.assert_array_equal(w.rgba(cs), w.colours[cs.occupied.T.astype(int)])
         assert w.image.get_extent() == list(cs.extent_deg)
         fast, slow = _pixels_both_ways(w)
-        assert all(m is not None for m in w._image_maps.values())  # it was painted
+        assert all(m is not None for m in w.compositor.image_maps)  # it was painted
         np.testing.assert_array_equal(fast, slow, err_msg=f"at {res} deg")
 
 
@@ -813,7 +814,8 @@ def test_wave_image_painted_is_matplotlibs(wrap):
     w.set_values(wrap=wrap, goal_x=w.value("goal_x") - 6.0)
     _healthy(w)
     fast, slow = _pixels_both_ways(w)
-    assert w._image_maps and all(m is not None for m in w._image_maps.values())
+    maps = w.compositor.image_maps
+    assert maps and all(m is not None for m in maps)
     np.testing.assert_array_equal(fast, slow)
 
 
@@ -822,12 +824,12 @@ def test_an_image_that_is_not_opaque_is_left_to_matplotlib():
     translucent = w.rgba(w.cs).copy()
     translucent[0, 0, 3] = 128  # one translucent cell: matplotlib must blend it
     w.image.set_data(translucent)
-    assert not w._paint(w.image)
+    assert not w.compositor.paint(w.image)
     w.image.set_data(w.rgba(w.cs))
     w.image.set_alpha(0.5)
-    assert not w._paint(w.image)
+    assert not w.compositor.paint(w.image)
     w.image.set_alpha(None)
-    assert w._paint(w.image)
+    assert w.compositor.paint(w.image)
 
 
 def test_cspace_obstacles_move_in_place_and_stay_under_the_arm():
@@ -847,7 +849,7 @@ def test_cspace_obstacles_move_in_place_and_stay_under_the_arm():
     assert (patches[1].get_width(), patches[1].get_height()) == (14.0, 9.0)
     # only the selected obstacle is outlined; the arm and the pose are drawn over them
     assert [p.get_linewidth() for p in patches] == [2.0, w._obstacle_style[1]]
-    order = w._dynamic
+    order = w.compositor.dynamic
     assert max(order.index(p) for p in patches) < order.index(w.arm_line)
     # in place or drawn anew: the same pixels
     fast, _ = _pixels_both_ways(w)

@@ -10,10 +10,12 @@ cell (or ``display(w)``)::
 
 Every explorer builds its figure once; a change of a control recomputes what depends on it,
 updates the existing artists (``set_data``, image ``set_data``, or removing and redrawing
-just the changed layer) and renders that same figure to a PNG sent to an
-``ipywidgets.Image`` (binary, no base64). The figure is not a pyplot figure, so the
-notebook never shows it a second time as a still image, and the explorer works the same in
-a kernel and headless (tests, benchmarks).
+just the changed layer) and renders that same figure to a JPEG sent to an
+``ipywidgets.Image`` (binary, no base64). The drawing is the explorer's compositor's
+(``course_lib/widgets/_compositor.py``): it caches the axes and the slowly changing layers
+and redraws only what changed. The figure is not a pyplot figure, so the notebook never
+shows it a second time as a still image, and the explorer works the same in a kernel and
+headless (tests, benchmarks).
 
 Sliders show degrees and workspace units; angles are converted to radians here, at the
 edge. Sliders follow a drag (``continuous_update``): the front end sends the next value

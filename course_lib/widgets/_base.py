@@ -1,34 +1,26 @@
-"""The explorers' base class: controls, a status line, one figure sent as a PNG image, and
-pointer events on that image mapped to data coordinates by the figure's own transforms."""
+"""The explorers' base class: controls, a status line, one figure sent as a JPEG image (drawn
+by the :class:`~course_lib.widgets._compositor.Compositor`), and pointer events on that image
+mapped to data coordinates by the figure's own transforms."""
 
 from __future__ import annotations
 
 import contextlib
 import html
-import io
 import math
 import time
 from collections.abc import Iterator, Sequence
 
 import ipywidgets as W
 import numpy as np
-import PIL.Image
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
-from matplotlib.backend_bases import RendererBase
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.image import AxesImage
-from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+from ._compositor import IMAGE_FORMAT, Compositor
 
 #: Figure resolution of the explorers (dots per inch); lower renders faster.
 DPI = 80
-
-#: How the figure travels to the page: JPEG at this quality without chroma subsampling
-#: encodes in about a tenth of the time of a PNG of the same figure (PNG's adaptive row
-#: filters are the slow part) at about the same size, and keeps thin coloured lines sharp.
-IMAGE_FORMAT = "jpeg"
-JPEG_QUALITY = 92
 
 #: While a button is held, pointer moves reach the kernel at most once per this many ms.
 MOVE_WAIT_MS = 40
@@ -106,7 +98,7 @@ def _sentence(exc: BaseException) -> str:
 def pixel_to_data(
     fig: Figure, px: float, py: float, axes: Sequence[Axes] | None = None
 ) -> tuple[Axes, float, float] | None:
-    """The axes under a pixel of the figure's PNG and the data point there.
+    """The axes under a pixel of the figure's image and the data point there.
 
     ``(px, py)`` counts pixels from the image's top-left corner, as a browser reports a
     position in an image (``dataX``, ``dataY``); matplotlib's display coordinates count
@@ -152,7 +144,7 @@ def pixel_to_data(
 
 
 def data_to_pixel(ax: Axes, x: float, y: float) -> tuple[float, float]:
-    """The PNG pixel (from the top-left) of the data point ``(x, y)`` of ``ax``: the
+    """The image pixel (from the top-left) of the data point ``(x, y)`` of ``ax``: the
     inverse of :func:`pixel_to_data`.
 
     Examples
@@ -185,6 +177,9 @@ class Explorer(W.VBox):
         The rendered figure (see :data:`IMAGE_FORMAT`); ``view`` is the same widget.
     fig : matplotlib.figure.Figure
         The explorer's one figure; updated in place, never replaced.
+    compositor : Compositor
+        Draws ``fig`` from its cached frame, layers and animated artists, and encodes it;
+        :meth:`animate`, :meth:`layer`, :meth:`invalidate` and :meth:`draw` are its steps.
     message : str
         The status line as plain text.
     ok : bool
@@ -210,11 +205,7 @@ class Explorer(W.VBox):
         self.view = self.out
         self.message = ""
         self.ok = True
-        self._dynamic: list[Artist] = []
-        self._layers: list[Artist] = []
-        self._frame = None
-        self._layer_cache = None
-        self._image_maps: dict[tuple, tuple | None] = {}
+        self.compositor = Compositor(fig)
         self._hold = 0
         self._pending = False
         self._dragging = False
@@ -327,7 +318,7 @@ class Explorer(W.VBox):
         return delay - self._min_delay > STALE_MS
 
     def press(self, kind: str, px: float, py: float) -> None:
-        """Handle a pointer event at PNG pixel ``(px, py)``: ``kind`` is ``"down"``,
+        """Handle a pointer event at image pixel ``(px, py)``: ``kind`` is ``"down"``,
         ``"move"`` (button held) or ``"up"``. Never raises: a failure goes to the status line.
         """
         hit = pixel_to_data(self.fig, px, py)
@@ -361,152 +352,33 @@ class Explorer(W.VBox):
         self._pointer({"type": "mouseup", "dataX": px, "dataY": py})
 
     # ------------------------------------------------------------ drawing
+    # what is drawn, and when, is the compositor's (see ._compositor); these name its steps
+    # where an explorer calls them
     def animate(self, *artists: Artist, under: bool = False) -> None:
-        """Mark artists that change on (almost) every update (lines, markers): they are
-        drawn over a cached picture of the rest, so a change that moves only them is cheap.
-        They are drawn in the order given, after those marked before (``under=True``:
-        before them)."""
-        for a in artists:
-            a.set_animated(True)
-        if under:
-            self._dynamic[:0] = artists
-        else:
-            self._dynamic.extend(artists)
+        """Mark artists that change on (almost) every update (lines, markers): drawn over a
+        cached picture of the rest, in the order given (``under=True``: before those marked
+        earlier). See :meth:`Compositor.animate`."""
+        self.compositor.animate(*artists, under=under)
 
     def layer(self, *artists: Artist) -> None:
-        """Mark artists that change now and then (an image, contours, a surface, a colour
-        bar's axes): after :meth:`invalidate` they are drawn again over the cached frame
-        (axes, ticks, labels), the slow part of a full draw."""
-        for a in artists:
-            _set_animated(a)
-            self._layers.append(a)
+        """Mark artists that change now and then (an image, contours, a surface): drawn again
+        over the cached frame after :meth:`invalidate`. See :meth:`Compositor.layer`."""
+        self.compositor.layer(*artists)
 
     def forget(self, *artists: Artist) -> None:
         """Stop tracking artists given to :meth:`animate` or :meth:`layer` (before removing
         them from the figure)."""
-        for a in artists:
-            for group in (self._dynamic, self._layers):
-                if a in group:
-                    group.remove(a)
+        self.compositor.forget(*artists)
 
     def invalidate(self, *, frame: bool = False) -> None:
         """Say that a layer changed (or, with ``frame=True``, anything else: axis limits,
         ticks, titles): the next render draws the layers (or everything) again."""
-        self._layer_cache = None
-        if frame:
-            self._frame = None
+        self.compositor.invalidate(frame=frame)
 
     def draw(self) -> None:
-        """Redraw the figure on its Agg canvas, from the caches where they are still valid:
-        frame (everything not animated), then layers, then the animated artists."""
-        canvas = self.fig.canvas
-        if self._frame is None:
-            canvas.draw()  # everything but the layers and the animated artists
-            engine = self.fig.get_layout_engine()
-            if engine is not None and not isinstance(engine, PlaceHolderLayoutEngine):
-                # lay out once, then keep the positions: a layout pass per change is slow
-                self.fig.set_layout_engine("none")
-            self._frame = canvas.copy_from_bbox(self.fig.bbox)
-            self._layer_cache = None
-            self._image_maps.clear()
-        # one renderer for every artist (fig.draw_artist asks the canvas for it each time,
-        # which checks the figure's size: about 35 us a call)
-        renderer = canvas.get_renderer()
-        if self._layer_cache is None:
-            canvas.restore_region(self._frame)
-            if self._layers:
-                axes = []
-                for a in self._layers:
-                    if not (isinstance(a, AxesImage) and a.get_visible() and self._paint(a)):
-                        _draw_layer(renderer, a)
-                    ax = getattr(a, "axes", None)
-                    if not isinstance(a, Axes) and ax is not None and ax not in axes:
-                        axes.append(ax)
-                for ax in axes:  # the frame's spines go over an image that reaches them
-                    if ax.name == "3d":
-                        continue
-                    for spine in ax.spines.values():
-                        spine.draw(renderer)
-            self._layer_cache = canvas.copy_from_bbox(self.fig.bbox)
-        else:
-            canvas.restore_region(self._layer_cache)
-        for a in self._dynamic:
-            if a.get_visible():
-                a.draw(renderer)
-
-    def _paint(self, image: AxesImage) -> bool:
-        """Draw an opaque RGBA image layer with nearest-neighbour sampling straight into the
-        canvas: each pixel takes its cell's colour through a map that matplotlib itself made
-        (see :meth:`_pixel_map`), so the pixels are matplotlib's, without its resampling
-        and colour handling on every change. False, drawing nothing, for any other image."""
-        data = image.get_array()
-        if np.ma.isMaskedArray(data):  # matplotlib keeps even an RGBA array as one
-            data = None if np.ma.getmask(data).any() else np.ma.getdata(data)
-        if (
-            image.get_interpolation() != "nearest"
-            or image.get_alpha() is not None
-            or not isinstance(data, np.ndarray)
-            or data.dtype != np.uint8
-            or data.ndim != 3
-            or data.shape[2] != 4
-            or not (data[..., 3] == 255).all()
-        ):
-            return False
-        ax = image.axes
-        key = (
-            id(image), data.shape, tuple(image.get_extent()), image.origin,
-            ax.bbox.bounds, ax.get_xlim(), ax.get_ylim(),
-        )  # fmt: skip
-        if key not in self._image_maps:
-            if len(self._image_maps) > 8:
-                self._image_maps.clear()
-            self._image_maps[key] = self._pixel_map(image, data)
-        found = self._image_maps[key]
-        if found is None:
-            return False
-        (y0, y1, x0, x1), cells = found
-        buf = np.asarray(self.fig.canvas.buffer_rgba())
-        # one 4-byte word a pixel: a tenth of the time of gathering rows of four bytes
-        words = np.ascontiguousarray(data).view(np.uint32).reshape(-1)
-        buf.view(np.uint32)[y0:y1, x0:x1, 0] = words[cells]
-        return True
-
-    def _pixel_map(self, image: AxesImage, data: np.ndarray) -> tuple | None:
-        """Which cell of ``data`` each canvas pixel shows: matplotlib draws, on a transparent
-        canvas, a probe image in which every cell's colour is its own index, and the map is
-        read back from the pixels. ``((y0, y1, x0, x1), cells)``, ``cells[r, c]`` the flat
-        cell index of pixel ``(y0 + r, x0 + c)``; None unless the drawn pixels form one
-        fully covered rectangle of valid indices (then :meth:`_paint` leaves the image to
-        matplotlib)."""
-        rows, cols = data.shape[:2]
-        if rows * cols >= 1 << 24:
-            return None
-        k = np.arange(rows * cols, dtype=np.uint32).reshape(rows, cols)
-        probe = np.empty((rows, cols, 4), dtype=np.uint8)
-        for channel in range(3):
-            probe[..., channel] = (k >> (8 * channel)) & 255
-        probe[..., 3] = 255
-        buf = np.asarray(self.fig.canvas.buffer_rgba())
-        saved = buf.copy()
-        try:
-            buf[...] = 0
-            image.set_data(probe)
-            self.fig.draw_artist(image)
-            drawn = buf.copy()
-        finally:
-            image.set_data(data)
-            buf[...] = saved
-        ys, xs = np.nonzero(drawn[..., 3])
-        if ys.size == 0:
-            return None
-        y0, y1, x0, x1 = int(ys.min()), int(ys.max()) + 1, int(xs.min()), int(xs.max()) + 1
-        box = drawn[y0:y1, x0:x1].astype(np.intp)
-        if not (box[..., 3] == 255).all():
-            return None
-        cells = box[..., 0] | (box[..., 1] << 8) | (box[..., 2] << 16)
-        if cells.max() >= rows * cols:
-            return None
-        return (y0, y1, x0, x1), cells
+        """Redraw the figure on its Agg canvas, from the compositor's caches where they are
+        still valid: frame, then layers, then the animated artists."""
+        self.compositor.draw()
 
     def lay_out(self) -> None:
         """Lay the figure out now (constrained layout), then fix the positions.
@@ -514,39 +386,16 @@ class Explorer(W.VBox):
         Called before the first update by explorers whose tick labels change later: they
         first set their widest plausible values (a colour bar's range, say), so the layout
         leaves room for them, and no later change runs a layout pass."""
-        engine = self.fig.get_layout_engine()
-        if engine is not None and not isinstance(engine, PlaceHolderLayoutEngine):
-            self.fig.canvas.draw()
-            self.fig.set_layout_engine("none")
-        self.invalidate(frame=True)
-
-    def _rgb(self) -> PIL.Image.Image:
-        canvas = self.fig.canvas
-        return PIL.Image.frombuffer(
-            "RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1
-        ).convert("RGB")  # opaque figure: a smaller image, faster to encode and to send
+        self.compositor.lay_out()
 
     def png(self) -> bytes:
         """The figure as it is now, as PNG bytes (after :meth:`draw`): lossless, for tests
         and for saving."""
-        buf = io.BytesIO()
-        self._rgb().save(buf, format="png", compress_level=1)
-        return buf.getvalue()
+        return self.compositor.png()
 
     def encoded(self) -> bytes:
         """The figure as it is now, encoded as the page gets it (:data:`IMAGE_FORMAT`)."""
-        buf = io.BytesIO()
-        if IMAGE_FORMAT == "jpeg":
-            # the canvas's own RGBA memory read as RGBX (alpha as padding, no copy): the
-            # encoder takes RGB from it, the same bytes as from _rgb() without converting
-            canvas = self.fig.canvas
-            image = PIL.Image.frombuffer(
-                "RGBX", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBX", 0, 1
-            )
-            image.save(buf, format="jpeg", quality=JPEG_QUALITY, subsampling=0)
-        else:
-            self._rgb().save(buf, format="png", compress_level=1)
-        return buf.getvalue()
+        return self.compositor.encoded()
 
     def render(self) -> None:
         """Draw the figure and send it (binary) to the image widget."""
@@ -587,27 +436,3 @@ class Explorer(W.VBox):
             self.render()
         except Exception as exc:  # pragma: no cover - a drawing bug: keep the widget alive
             self._show(f"Unexpected error while drawing ({type(exc).__name__}: {exc}).", False)
-
-
-def _parts(a: Artist) -> list[Artist]:
-    """The artists that draw ``a``: itself, or for matplotlib 3.7's ``ContourSet`` (not an
-    Artist there: no ``set_animated``, no ``draw``) its collections."""
-    return [a] if isinstance(a, Artist) else list(a.collections)
-
-
-def _set_animated(a: Artist) -> None:
-    for part in _parts(a):
-        part.set_animated(True)
-
-
-def _remove(a: Artist) -> None:
-    """Take ``a`` out of its figure (a ContourSet of any matplotlib version too)."""
-    for part in _parts(a):
-        part.remove()
-
-
-def _draw_layer(renderer: RendererBase, a: Artist) -> None:
-    for part in _parts(a):
-        if hasattr(part, "do_3d_projection") and part.axes is not None:
-            part.do_3d_projection()  # a 3-D collection needs the axes' projection first
-        part.draw(renderer)
