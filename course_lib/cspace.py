@@ -13,8 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._budget import check_memory
 from ._constants import TWO_PI
-from ._validate import check_memory, configurations, instance, number, readonly
+from ._validate import configurations, instance, number, readonly
 from .geometry import Workspace, contact_tolerance
 from .kinematics import Arm
 
@@ -268,7 +269,7 @@ def build_cspace(arm: Arm, workspace: Workspace, resolution_deg: float = 1.0) ->
         :class:`Workspace`, or a resolution that is not a number.
     ValueError
         Before allocating anything large, when the grid would exceed :data:`MAX_CELLS`
-        (a :class:`~course_lib._validate.MemoryBudgetError` when over the memory budget).
+        (a :class:`~course_lib.MemoryBudgetError` when over the memory budget).
 
     Examples
     --------

@@ -51,8 +51,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._budget import check_memory
 from ._constants import TWO_PI
-from ._validate import check_memory, configuration, configurations, instance, integer, number
+from ._validate import configuration, configurations, instance, integer, number
 from .cspace import CSpace
 from .potential import PotentialField
 from .result import PlanResult

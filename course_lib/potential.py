@@ -45,9 +45,9 @@ from scipy import fft as sfft
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+from ._budget import check_memory
 from ._constants import AGGREGATES, TWO_PI
 from ._validate import (
-    check_memory,
     choice,
     configuration,
     configurations,
