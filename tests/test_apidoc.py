@@ -110,6 +110,7 @@ def test_check_flags_a_stale_page_and_write_refuses_a_link(tmp_path):
         _apidoc.main(["--output", str(link)])
 
 
+@pytest.mark.once  # the command's output does not depend on the interpreter: CI runs it once
 def test_regeneration_is_one_command():
     out = subprocess.run(
         [sys.executable, "-m", "course_lib._apidoc", "--check"],

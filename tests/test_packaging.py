@@ -192,6 +192,7 @@ def test_the_readme_has_exactly_two_set_up_commands():
     ]
 
 
+@pytest.mark.once  # setuptools' wheel, not the interpreter: CI builds it once
 def test_a_non_editable_install_carries_every_module(tmp_path):
     """Build the wheel as `pip install .` does and look for every module of course_lib."""
     out = subprocess.run(
