@@ -30,21 +30,29 @@ too; the string ``"false"`` is not read as true or false but refused) stop the r
 error that names the notebook and the cell, as does a missing ``SOURCE_DIR`` or one with no
 notebooks.
 
-Nothing is lost and nothing is half-written:
+Nothing is lost and nothing is half-written, and nothing is written outside ``OUT_DIR``:
 
-- ``OUT_DIR`` may not be, contain or lie inside ``SOURCE_DIR``;
+- ``OUT_DIR`` may not be empty (``""`` would mean the current folder), be, contain or lie
+  inside ``SOURCE_DIR``, nor lie under a file; folders and notebooks are compared as files,
+  not names, so a case-insensitive file system or a second mount of the same folder does not
+  hide an overlap. A folder or notebook of ``SOURCE_DIR`` reached through a link may not lie
+  inside ``OUT_DIR`` either (the student versions would be released again);
 - a target that leads through a link into ``SOURCE_DIR`` is refused, even with
   ``--force``; with ``--force`` a link elsewhere is replaced by the file, never written
   through;
-- a path in the way (a file where a folder must go, a folder where a notebook must go) is
-  reported before anything is written;
+- a link to a folder inside ``OUT_DIR`` (wherever it leads) is refused, even with
+  ``--force``: the student versions are written into real folders only;
+- a path in the way (a file where a folder must go, a folder where a notebook must go) or a
+  folder that cannot be written to is reported before anything is written;
 - nothing is overwritten without ``--force``: if any target exists, the run stops before
   writing anything and names those files (a student's work is never lost by accident);
-- every notebook is processed in memory, then written into a temporary folder beside
-  ``OUT_DIR`` and moved into place (one rename per notebook, or of the whole folder when
-  ``OUT_DIR`` is new) only when all of them were written. A run that fails or is killed
-  before that leaves ``OUT_DIR`` as it was; its leftover temporary folder is removed by the
-  next run.
+- every notebook is processed in memory, then written into a private temporary folder beside
+  ``OUT_DIR`` (never through a link, not even one that appears there meanwhile) and moved
+  into place (one rename per notebook, or of the whole folder when ``OUT_DIR`` is new) only
+  when all of them were written. If a rename fails, those already made are undone. A run
+  that fails leaves ``OUT_DIR`` as it was and removes its temporary folder; a run killed
+  before the renames leaves ``OUT_DIR`` as it was, and its leftover temporary folder is
+  removed by the next run.
 
 One line is printed for every notebook written.
 
@@ -68,6 +76,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import errno
 import os
 import re
 import shutil
@@ -188,6 +197,23 @@ def _strip_regions(
     return "\n".join(out), regions
 
 
+def _drop_unused_attachments(cell: NotebookNode) -> None:
+    """Remove the attachments (pasted images) that the cell's new source no longer shows.
+
+    A Markdown answer's images go with the answer; those the question still refers to
+    (``attachment:NAME``) stay.
+    """
+    attachments = cell.get("attachments")
+    if not isinstance(attachments, dict):
+        cell.pop("attachments", None)
+        return
+    kept = {k: v for k, v in attachments.items() if f"attachment:{k}" in cell.source}
+    if kept:
+        cell["attachments"] = kept
+    else:
+        del cell["attachments"]
+
+
 def _release(nb: NotebookNode, name: str) -> tuple[NotebookNode, ReleaseStats]:
     nb = copy.deepcopy(nb)
     stats = ReleaseStats()
@@ -218,6 +244,8 @@ def _release(nb: NotebookNode, name: str) -> tuple[NotebookNode, ReleaseStats]:
             stats.solutions += solutions
             stats.hidden_tests += hidden
             cell.source = source
+            if is_solution:
+                _drop_unused_attachments(cell)
         if cell.cell_type == "code":
             stats.outputs += len(cell.get("outputs", []))
             cell.outputs = []
@@ -276,15 +304,18 @@ def release_notebook(nb: NotebookNode, *, name: str = "notebook") -> NotebookNod
     return _release(nb, name)[0]
 
 
-def _notebooks(source: Path) -> tuple[list[tuple[Path, Path]], list[str]]:
-    """Every notebook under ``source`` as ``(path, relative path)``, and notes on what was skipped.
+def _notebooks(source: Path, out: Path) -> tuple[list[tuple[Path, Path]], list[str], list[str]]:
+    """Every notebook under ``source`` as ``(path, relative path)``, notes and problems.
 
     Hidden files and folders (``.ipynb_checkpoints``) are skipped. Symbolic links to folders
     are followed (an instructor may link a shared folder in), once per real folder: a link
-    back to a folder already searched is skipped, and said so in the notes.
+    back to a folder already searched is skipped, and said so in the notes. A folder or
+    notebook that is (through a link) inside the real output folder ``out``, or a folder that
+    contains it, is a problem: the student versions would be released again.
     """
     found: list[tuple[Path, Path]] = []
     notes: list[str] = []
+    problems: list[str] = []
     seen: set[Path] = set()
 
     def walk(folder: Path, rel: Path) -> None:
@@ -293,18 +324,25 @@ def _notebooks(source: Path) -> tuple[list[tuple[Path, Path]], list[str]]:
             notes.append(f"skipped {folder}: a link to a folder already searched ({real})")
             return
         seen.add(real)
+        if rel.parts and (_inside(real, out) or _inside(out, real)):
+            where = "is inside" if _inside(real, out) else "contains"
+            problems.append(f"{folder} -> {real}, which {where} OUT_DIR")
+            return
         for entry in sorted(folder.iterdir(), key=lambda e: e.name):
             if entry.name.startswith("."):
                 continue
             if entry.is_dir():  # follows a link to a folder
                 walk(entry, rel / entry.name)
             elif entry.name.endswith(".ipynb") and entry.is_file():
-                found.append((entry, rel / entry.name))
+                if entry.is_symlink() and _inside(entry.resolve(), out):
+                    problems.append(f"{entry} -> {entry.resolve()}, which is inside OUT_DIR")
+                else:
+                    found.append((entry, rel / entry.name))
             elif entry.name.endswith(".ipynb"):
                 notes.append(f"skipped {entry}: not a file (a broken link?)")
 
     walk(source, Path())
-    return found, notes
+    return found, notes, problems
 
 
 def _error(message: str) -> int:
@@ -312,8 +350,40 @@ def _error(message: str) -> int:
     return 1
 
 
+def _file_key(path: Path) -> tuple[int, int] | None:
+    """The device and inode of what ``path`` leads to, or None if it leads nowhere."""
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return st.st_dev, st.st_ino
+
+
 def _inside(path: Path, folder: Path) -> bool:
-    return path == folder or path.is_relative_to(folder)
+    """Whether ``path`` is ``folder`` or lies inside it.
+
+    Folders are compared as files (device and inode), not by name, where they exist: on a
+    case-insensitive file system ``Notes`` is ``notes``, and a folder mounted twice is one
+    folder. ``path`` should be resolved, so that its parents are the folders above it.
+    """
+    if path == folder or path.is_relative_to(folder):
+        return True
+    key = _file_key(folder)
+    return key is not None and any(_file_key(p) == key for p in (path, *path.parents))
+
+
+def _links_in_out(out: Path, targets: list[Path]) -> list[str]:
+    """The links to folders under ``out`` that a target would be written through."""
+    problems = []
+    for target in targets:
+        rel = target.relative_to(out)
+        for k in range(1, len(rel.parts)):
+            parent = out.joinpath(*rel.parts[:k])
+            if parent.is_symlink():
+                broken = "" if parent.exists() else " (a broken link)"
+                problems.append(f"{parent} -> {os.readlink(parent)}{broken}")
+                break
+    return list(dict.fromkeys(problems))
 
 
 def _conflicts(out: Path, targets: list[Path]) -> list[str]:
@@ -326,68 +396,151 @@ def _conflicts(out: Path, targets: list[Path]) -> list[str]:
             if parent.exists() and not parent.is_dir():
                 problems.append(f"{parent} is a file, but {target} needs it to be a folder")
                 break
-            if not parent.exists() and parent.is_symlink():
-                problems.append(f"{parent} is a broken link, but {target} needs a folder there")
-                break
         else:
             if target.is_dir():
                 problems.append(f"{target} is a folder, not a notebook")
     return list(dict.fromkeys(problems))
 
 
+def _unwritable(out: Path, targets: list[Path]) -> list[str]:
+    """The existing folders a target (or its new folders) would be made in but cannot be."""
+    folders = set()
+    for target in targets:
+        folder = target.parent
+        while not folder.exists() and folder != folder.parent:
+            folder = folder.parent
+        folders.add(folder)
+    return [str(f) for f in sorted(folders) if not os.access(f, os.W_OK | os.X_OK)]
+
+
 _TMP_MARK = ".course-release-incomplete"
 
 
 def _scratch(out: Path) -> Path:
-    """A fresh temporary folder beside ``out`` (inside it if that is another file system).
+    """A fresh, private temporary folder beside ``out`` (inside it on another file system).
 
-    Leftovers of a killed earlier run beside ``out`` (recognised by their name and marker
-    file) are removed first.
+    Leftovers of a killed earlier run, beside ``out`` or inside it (recognised by their name
+    and marker file), are removed first.
     """
     parent = out.parent
     while not parent.is_dir() and parent != parent.parent:  # OUT's folder may not exist yet
         parent = parent.parent
     prefix = f".{out.name}.course-release-"
-    for old in parent.glob(prefix + "*"):
+    leftovers = [e for e in parent.iterdir() if e.name.startswith(prefix)]
+    if out.is_dir():
+        leftovers += [e for e in out.iterdir() if e.name.startswith(".course-release-")]
+    for old in leftovers:
         if old.is_dir() and not old.is_symlink() and (old / _TMP_MARK).is_file():
             shutil.rmtree(old, ignore_errors=True)
     where = parent
     if out.is_dir() and os.stat(out).st_dev != os.stat(parent).st_dev:
         where, prefix = out, ".course-release-"  # a mount point: rename only works inside
-    tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=where))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private; OUT gets a folder's usual mode
-    (tmp / _TMP_MARK).write_text("an unfinished course-release; safe to delete\n")
+    tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=where))  # private (0700) until published
+    try:
+        (tmp / _TMP_MARK).write_text("an unfinished course-release; safe to delete\n")
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
     return tmp
 
 
-def _write_notebook(path: Path, nb: NotebookNode) -> None:
-    """Write one notebook to a new file (never through an existing file or link)."""
+def _real_folders(root: Path, rel: Path) -> list[Path]:
+    """Make the folders ``root / rel`` one level at a time; returns those it made.
+
+    Raises ``OSError`` where a link (wherever it leads) or a file is on the way: nothing is
+    ever written through a link.
+    """
+    made = []
+    folder = root
+    for part in rel.parts:
+        folder = folder / part
+        if folder.is_symlink():
+            raise OSError(errno.ELOOP, "a link where a real folder must be", str(folder))
+        if not folder.is_dir():
+            folder.mkdir()  # FileExistsError for a file
+            made.append(folder)
+    return made
+
+
+#: a new file only, never through a link at its name
+_NEW_FILE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+_NEW_FILE |= getattr(
+    os, "O_BINARY", 0
+)  # Windows: Python translates the newlines, not the C library
+
+
+def _write_notebook(root: Path, rel: Path, nb: NotebookNode) -> None:
+    """Write one notebook to the new file ``root / rel``, in real folders only."""
     text = nbformat.writes(nb)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "x", encoding="utf-8") as fh:
+    _real_folders(root, rel.parent)
+    with open(os.open(root / rel, _NEW_FILE, 0o666), "w", encoding="utf-8") as fh:
         fh.write(text if text.endswith("\n") else text + "\n")
         fh.flush()
         os.fsync(fh.fileno())
 
 
+class _PublishError(OSError):
+    """A rename into OUT failed; ``undone`` says whether the earlier ones were undone."""
+
+    def __init__(self, cause: OSError, undone: bool) -> None:
+        super().__init__(str(cause))
+        self.undone = undone
+
+
 def _publish(tmp: Path, out: Path, rels: list[Path]) -> None:
     """Move the finished notebooks from ``tmp`` into ``out``, one atomic rename each.
 
-    When ``out`` does not exist yet, the whole folder is renamed into place at once.
-    ``os.replace`` replaces a link at the target by the file; it never writes through it.
+    When ``out`` does not exist yet, the whole folder is renamed into place at once (after
+    taking a folder's usual mode). Otherwise each notebook is renamed into real folders of
+    ``out`` (``os.replace`` replaces a link at the target by the file; it never writes
+    through it); the file it replaces is first moved into ``tmp``, so that when a rename
+    fails, the ones made so far are undone and ``out`` is left as it was.
     """
-    (tmp / _TMP_MARK).unlink()
-    if not out.exists() and not out.is_symlink():
+    if not os.path.lexists(out):
         out.parent.mkdir(parents=True, exist_ok=True)
+        (tmp / _TMP_MARK).unlink()
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private; OUT gets a folder's usual mode
         os.replace(tmp, out)
         return
-    for rel in rels:
-        target = out / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        os.replace(tmp / rel, target)
-    shutil.rmtree(tmp, ignore_errors=True)
+    replaced = Path(".replaced")  # no notebook's path starts with a dot
+    done: list[tuple[Path, Path | None]] = []
+    made: list[Path] = []
+    try:
+        for rel in rels:
+            target = out / rel
+            made += _real_folders(out, rel.parent)
+            old = None
+            if os.path.lexists(target):
+                _real_folders(tmp, replaced / rel.parent)
+                old = tmp / replaced / rel
+                os.replace(target, old)
+            done.append((target, old))
+            os.replace(tmp / rel, target)
+    except OSError as exc:
+        undone = True
+        for target, old in reversed(done):
+            try:
+                if old is None:
+                    target.unlink(missing_ok=True)
+                else:
+                    os.replace(old, target)
+            except OSError:
+                undone = False
+        for folder in reversed(made):
+            try:
+                folder.rmdir()
+            except OSError:
+                undone = False
+        raise _PublishError(exc, undone) from exc
+
+
+def _nearest_existing(path: Path) -> Path:
+    """``path`` or the closest of its parents that exists (as a link or anything else)."""
+    while not os.path.lexists(path) and path != path.parent:
+        path = path.parent
+    return path
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -402,16 +555,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         0 on success; 1 when nothing was written (a missing source, no notebooks, a bad
-        marker, ``OUT_DIR`` overlapping ``SOURCE_DIR``, a link or path conflict in
-        ``OUT_DIR``, or targets that exist without ``--force``); argparse exits with 2 on
-        bad usage.
+        marker, an empty ``OUT_DIR``, ``OUT_DIR`` overlapping ``SOURCE_DIR`` or under a file,
+        a link, path conflict or unwritable folder in ``OUT_DIR``, or targets that exist
+        without ``--force``); argparse exits with 2 on bad usage.
+
+    Examples
+    --------
+    An empty ``OUT_DIR`` is refused, with a sentence on standard error:
+
+    >>> main(["notebooks", ""])
+    1
     """
     parser = argparse.ArgumentParser(
         prog="course-release",
         description=(
             "Write student versions of the course notebooks: solution regions replaced by "
             "'# YOUR CODE HERE' / 'raise NotImplementedError()', hidden tests removed, all "
-            "outputs and widget state cleared. Only notebooks are written, all or none."
+            "outputs and widget state cleared. Only notebooks are written, all or none, and "
+            "only inside OUT_DIR."
         ),
     )
     parser.add_argument("source_dir", metavar="SOURCE_DIR", help="folder of source notebooks")
@@ -420,8 +581,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--force", action="store_true", help="overwrite notebooks that already exist in OUT_DIR"
     )
     args = parser.parse_args(argv)
+    if not args.source_dir.strip():
+        return _error(
+            f"SOURCE_DIR is empty ({args.source_dir!r}); an empty path would mean the current "
+            "folder. Give the folder by name, e.g. 'notebooks' (or '.' for the current folder)."
+        )
+    if not args.out_dir.strip():
+        return _error(
+            f"OUT_DIR is empty ({args.out_dir!r}); an empty path would mean the current folder, "
+            "and the student versions would be written among whatever is there. Give the "
+            "folder by name, e.g. 'student'."
+        )
     source = Path(args.source_dir)
-    out = Path(args.out_dir)
+    out = Path(os.path.abspath(args.out_dir))  # what is checked is what is written
     if not source.exists():
         return _error(f"SOURCE_DIR {str(source)!r} does not exist")
     if not source.is_dir():
@@ -430,8 +602,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _error(f"OUT_DIR {str(out)!r} exists and is not a folder")
     if out.is_symlink() and not out.exists():
         return _error(f"OUT_DIR {str(out)!r} is a broken link; remove it or give a folder")
+    above = _nearest_existing(out)
+    if not above.is_dir():
+        what = "a broken link" if above.is_symlink() and not above.exists() else "a file"
+        return _error(
+            f"OUT_DIR {str(out)!r} cannot be made: {str(above)!r} is {what}, not a folder. "
+            "Give a folder that exists or can be made."
+        )
     src_real, out_real = source.resolve(), out.resolve()
-    if out_real == src_real:
+    if _inside(out_real, src_real) and _inside(src_real, out_real):
         return _error(
             "OUT_DIR is SOURCE_DIR; the student versions would overwrite the solutions. "
             "Give another folder."
@@ -448,9 +627,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             "would sit beside the solutions (and be released again next time). Give a folder "
             "outside it."
         )
-    found, notes = _notebooks(source)
+    found, notes, problems = _notebooks(source, out_real)
     for note in notes:
         print(f"course-release: {note}", file=sys.stderr)
+    if problems:
+        listed = "\n  ".join(problems)
+        return _error(
+            f"{len(problems)} link(s) in SOURCE_DIR lead into OUT_DIR (or to a folder holding "
+            "it): the student versions would be released again as sources. Nothing was "
+            f"written. Remove the links:\n  {listed}"
+        )
     if not found:
         return _error(f"no notebooks (*.ipynb) in SOURCE_DIR {str(source)!r}")
 
@@ -466,12 +652,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _error(f"{exc}; nothing was written")
         released.append((rel, student, stats))
 
-    targets = [out / rel for rel, _, _ in released]
-    sources = {path.resolve() for path, _ in found}
+    rels = [rel for rel, _, _ in released]
+    targets = [out / rel for rel in rels]
+    sources = {_file_key(path) for path, _ in found}
     into_source = [
         f"{t} -> {t.resolve()}"
         for t in targets
-        if _inside(t.resolve(), src_real) or t.resolve() in sources
+        if _inside(t.resolve(), src_real) or (os.path.lexists(t) and _file_key(t) in sources)
     ]
     if into_source:
         listed = "\n  ".join(into_source)
@@ -480,11 +667,27 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"or onto a source notebook; writing there would destroy the solutions. Nothing "
             f"was written (not even with --force). Remove the links:\n  {listed}"
         )
+    links = _links_in_out(out, targets)
+    if links:
+        listed = "\n  ".join(links)
+        return _error(
+            f"{len(links)} folder(s) in OUT_DIR are links; the student versions are written "
+            "into real folders only, never through a link to somewhere else, so nothing was "
+            f"written (not even with --force). Remove the links (the folders will be made):"
+            f"\n  {listed}"
+        )
     conflicts = _conflicts(out, targets)
     if conflicts:
         listed = "\n  ".join(conflicts)
         return _error(f"paths in OUT_DIR are in the way; nothing was written:\n  {listed}")
-    existing = [str(t) for t in targets if t.exists() or t.is_symlink()]
+    unwritable = _unwritable(out, targets)
+    if unwritable:
+        listed = "\n  ".join(unwritable)
+        return _error(
+            f"cannot write into {len(unwritable)} folder(s) (permission denied or read-only); "
+            f"nothing was written:\n  {listed}"
+        )
+    existing = [str(t) for t in targets if os.path.lexists(t)]
     if existing and not args.force:
         listed = "\n  ".join(existing)
         return _error(
@@ -493,22 +696,31 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
 
     try:
-        tmp = _scratch(Path(os.path.abspath(out)))
+        tmp = _scratch(out)
     except OSError as exc:
         return _error(f"cannot make a temporary folder beside OUT_DIR {str(out)!r}: {exc}")
-    try:
-        for rel, student, _ in released:
-            _write_notebook(tmp / rel, student)
-    except (OSError, ValueError) as exc:
+    try:  # whatever happens, the temporary folder goes (after a whole rename it is OUT)
+        try:
+            for rel, student, _ in released:
+                _write_notebook(tmp, rel, student)
+        except (OSError, ValueError) as exc:
+            return _error(f"writing the student versions failed ({exc}); OUT_DIR was not changed")
+        try:
+            _publish(tmp, out, rels)
+        except _PublishError as exc:
+            return _error(
+                f"moving the student versions into {out} failed ({exc}); "
+                + (
+                    "the renames already made were undone, so OUT_DIR is as it was"
+                    if exc.undone
+                    else "some could not be undone: every file there is whole, but some may be "
+                    "the new versions"
+                )
+            )
+        except OSError as exc:
+            return _error(f"moving the student versions into {out} failed ({exc}); nothing moved")
+    finally:
         shutil.rmtree(tmp, ignore_errors=True)
-        return _error(f"writing the student versions failed ({exc}); OUT_DIR was not changed")
-    try:
-        _publish(tmp, out, [rel for rel, _, _ in released])
-    except OSError as exc:  # pragma: no cover - a rename that fails after the checks above
-        return _error(
-            f"moving the student versions into {out} failed ({exc}); every file there is "
-            f"whole, some may be the new versions, the rest are still in {tmp}"
-        )
     for rel, _, stats in released:
         print(f"wrote {out / rel} ({stats})")
     print(f"{len(released)} student notebook{'s' if len(released) != 1 else ''} in {out}")

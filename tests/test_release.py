@@ -4,10 +4,13 @@ attempted yet"."""
 
 from __future__ import annotations
 
+import ctypes
 import importlib.util
 import json
 import os
+import re
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -453,9 +456,9 @@ def test_course_notebooks_release_cleanly_and_carry_their_exercises(tmp_path, ca
                 k
                 for k, c in enumerate(cells)
                 if c.metadata.get("nbgrader", {}).get("grade")
-                and f"checks.check_{name}({name})" in c.source
+                and re.search(rf"checks\.check_{name}\({name}[,)]", c.source)
             ]
-            assert where, f"{path.name} has no check cell calling checks.check_{name}({name})"
+            assert where, f"{path.name} has no check cell calling checks.check_{name}({name}...)"
             before = cells[where[0] - 1].metadata.get("nbgrader", {})
             assert before.get("solution"), (
                 f"{path.name}: check_{name}'s cell must follow its solution cell"
@@ -676,27 +679,81 @@ def test_a_write_that_fails_midway_leaves_out_unchanged(course, tmp_path, monkey
     assert [p.name for p in tmp_path.iterdir() if "course-release" in p.name] == []
 
 
-KILLER = """
-import os, signal, sys
-import nbformat
-calls = []
-real = nbformat.writes
-def writes(nb, *args, **kwargs):
-    calls.append(1)
-    text = real(nb, *args, **kwargs)
-    if len(calls) == 2:  # the second notebook: die half-way, as a killed process does
-        os.kill(os.getpid(), signal.SIGKILL)
-    return text
-nbformat.writes = writes
-from course_lib.release import main
-sys.exit(main(sys.argv[1:]))
-"""
+def in_a_child(run, *, mounts: bool = False) -> tuple[int, str]:
+    """Run ``run()`` in a forked copy of this process; its exit status and what it printed.
+
+    The child has every module already imported, so it starts in milliseconds, not the
+    seconds a new interpreter needs; it never returns into pytest. The status is
+    ``os.waitpid``'s (``-signal`` for a killed child). With ``mounts=True`` the child gets
+    mounts of its own first (a new mount namespace, a user namespace too when not root), and
+    the test is skipped where the system does not allow that.
+    """
+    read, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the child
+        code = 70
+        try:
+            os.close(read)
+            os.dup2(write_end, 1)
+            os.dup2(write_end, 2)
+            sys.stdout = sys.stderr = open(write_end, "w", buffering=1, closefd=False)  # noqa: SIM115
+            if mounts and not private_mounts():
+                os._exit(77)
+            code = run()
+            sys.stdout.flush()
+        except BaseException as exc:
+            print(f"{type(exc).__name__}: {exc}")
+            code = 71
+        finally:
+            os._exit(code)
+    os.close(write_end)
+    with open(read, encoding="utf-8", errors="replace") as fh:
+        text = fh.read()
+    _, status = os.waitpid(pid, 0)
+    code = -os.WTERMSIG(status) if os.WIFSIGNALED(status) else os.WEXITSTATUS(status)
+    if mounts and code == 77:
+        pytest.skip("no mount namespace here (unshare refused)")
+    return code, text
 
 
-@pytest.mark.skipif(not hasattr(os, "kill") or os.name != "posix", reason="needs SIGKILL")
+def private_mounts() -> bool:  # pragma: no cover - runs in a forked child
+    """Give this (single-threaded, forked) process mounts of its own; False if not allowed."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    clone_newns, clone_newuser = 0x00020000, 0x10000000
+    flags = clone_newns if os.geteuid() == 0 else clone_newns | clone_newuser
+    if libc.unshare(flags) != 0:
+        return False
+    ms_rec, ms_private = 0x4000, 1 << 18  # nothing mounted here may reach the real system
+    return libc.mount(b"none", b"/", None, ms_rec | ms_private, None) == 0
+
+
+def bind_mount(folder: Path, at: Path) -> None:  # pragma: no cover - runs in a forked child
+    libc = ctypes.CDLL(None, use_errno=True)
+    ms_bind = 4096
+    if libc.mount(str(folder).encode(), str(at).encode(), None, ms_bind, None) != 0:
+        raise OSError(ctypes.get_errno(), "mount --bind failed", str(at))
+
+
+def killed_at_the_second_write(argv: list[str]) -> int:  # pragma: no cover - in a child
+    """Run the tool and die by SIGKILL half-way, while the second notebook is written."""
+    calls = []
+    real = nbformat.writes
+
+    def writes(nb, *args, **kwargs):
+        calls.append(1)
+        text = real(nb, *args, **kwargs)
+        if len(calls) == 2:  # the second notebook: die as a killed process does, no cleanup
+            os.kill(os.getpid(), signal.SIGKILL)
+        return text
+
+    nbformat.writes = writes
+    return main(argv)
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork and SIGKILL")
 @pytest.mark.parametrize("first_release", [False, True])
 def test_a_release_killed_midway_leaves_out_unchanged_and_a_rerun_works(
-    course, tmp_path, first_release
+    course, tmp_path, first_release, capsys
 ):
     out = tmp_path / "student"
     if first_release:
@@ -705,29 +762,245 @@ def test_a_release_killed_midway_leaves_out_unchanged_and_a_rerun_works(
         changed.cells.insert(1, new_markdown_cell("A new introduction."))
         write(changed, course / "01_fixture.ipynb")
         write(fixture_notebook(), course / "04_new.ipynb")
+    nbformat.writes(release_notebook(fixture_notebook()))  # all imports done before the fork
     before = snapshot(out)
-    env = {**os.environ, "PYTHONPATH": str(REPO)}
-    killed = subprocess.run(
-        [sys.executable, "-c", KILLER, str(course), str(out), "--force"],
-        env=env,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert killed.returncode == -9, killed.stderr
+    code, text = in_a_child(lambda: killed_at_the_second_write([str(course), str(out), "--force"]))
+    assert code == -signal.SIGKILL, text
     assert snapshot(out) == before  # no new, truncated or half-replaced notebook
+    scratch = [p for p in tmp_path.iterdir() if "course-release" in p.name]
+    assert len(scratch) == 1  # the killed run's folder: nothing could remove it
+    assert (scratch[0] / "01_fixture.ipynb").is_file()  # killed after the first write
     args = [str(course), str(out)] + (["--force"] if first_release else [])
-    again = subprocess.run(
-        [sys.executable, "-m", "course_lib.release", *args],
-        env=env,
-        capture_output=True,
-        text=True,
-        check=False,
+    capsys.readouterr()
+    assert main(args) == 0, capsys.readouterr().err  # nothing to mistake for a student's work
+    released = sorted(p.relative_to(out).as_posix() for p in out.rglob("*.ipynb"))
+    assert released == sorted(
+        ["01_fixture.ipynb", "part2/02_fixture.ipynb"] + (["04_new.ipynb"] if first_release else [])
     )
-    assert again.returncode == 0, again.stderr  # nothing to mistake for a student's work
     for path in out.rglob("*.ipynb"):
         nbformat.validate(nbformat.read(path, as_version=4))
     assert [p.name for p in tmp_path.iterdir() if "course-release" in p.name] == []
+
+
+# --------------------------------------------------------------------------------------
+# Never a file outside OUT, through any link, with or without --force (issue 24)
+# --------------------------------------------------------------------------------------
+
+
+def leftovers(folder: Path) -> list[str]:
+    """Temporary folders of the tool left anywhere under ``folder``."""
+    return [p.name for p in folder.rglob("*course-release*")]
+
+
+@pytest.mark.parametrize("force", [[], ["--force"]])
+@pytest.mark.parametrize("occupied", [False, True])
+def test_a_folder_link_in_out_that_leads_elsewhere_is_never_written_through(
+    course, tmp_path, capsys, force, occupied
+):
+    out = tmp_path / "student"
+    out.mkdir()
+    elsewhere = tmp_path / "elsewhere"  # outside both OUT and SOURCE
+    elsewhere.mkdir()
+    if occupied:
+        (elsewhere / "02_fixture.ipynb").write_text("the instructor's other file")
+    (out / "part2").symlink_to(elsewhere, target_is_directory=True)
+    before = snapshot(tmp_path)
+    assert main([str(course), str(out), *force]) == 1
+    err = capsys.readouterr().err
+    assert "are links" in err and f"{out / 'part2'} -> {elsewhere}" in err
+    assert "nothing was written" in err
+    assert snapshot(tmp_path) == before  # not a file changed, not even in OUT
+
+
+@pytest.mark.parametrize("empty", ["", "   "])
+def test_an_empty_out_or_source_is_refused_with_a_sentence(course, tmp_path, capsys, empty):
+    cwd = os.getcwd()
+    before = snapshot(tmp_path)
+    try:
+        os.chdir(course)  # "" would be this folder
+        assert main([str(course), empty]) == 1
+        assert f"OUT_DIR is empty ({empty!r})" in capsys.readouterr().err
+        os.chdir(tmp_path)
+        assert main([empty, str(tmp_path / "student")]) == 1
+        assert f"SOURCE_DIR is empty ({empty!r})" in capsys.readouterr().err
+    finally:
+        os.chdir(cwd)
+    assert snapshot(tmp_path) == before
+
+
+def test_a_markdown_answers_attachments_go_with_the_answer():
+    question_png = {"image/png": "iVBORw0KGgo="}
+    answer_png = {"image/png": "R0lGODlhAQABAA=="}
+    think = new_markdown_cell(
+        "Which way does the arm turn? ![arm](attachment:question.png)\n\n"
+        "### BEGIN SOLUTION\n"
+        "Clockwise, as the sketch shows: ![sketch](attachment:answer.png)\n"
+        "### END SOLUTION",
+        metadata=solution_meta("think_turn"),
+    )
+    think["attachments"] = {"question.png": question_png, "answer.png": answer_png}
+    whole = new_markdown_cell(
+        "![drawn answer](attachment:drawing.png)", metadata=solution_meta("think_draw")
+    )
+    whole["attachments"] = {"drawing.png": answer_png}
+    prose = new_markdown_cell("A figure: ![f](attachment:f.png)")
+    prose["attachments"] = {"f.png": question_png}  # not a solution: left alone
+    nb = new_notebook()
+    nb.cells = [think, whole, prose]
+    student = release_notebook(nb)
+    assert student.cells[0].attachments == {"question.png": question_png}
+    assert "attachments" not in student.cells[1]
+    assert student.cells[1].source == TEXT_STUB
+    assert student.cells[2].attachments == {"f.png": question_png}
+    assert answer_png["image/png"] not in json.dumps(student)
+    nbformat.validate(student)
+
+
+def test_out_under_a_file_is_refused_before_anything_is_made(course, tmp_path, capsys):
+    notes = tmp_path / "notes.txt"
+    notes.write_text("not a folder")
+    before = snapshot(tmp_path)
+    for out in (notes / "student", notes / "deeper" / "student"):
+        assert main([str(course), str(out), "--force"]) == 1
+        err = capsys.readouterr().err
+        assert f"OUT_DIR {str(out)!r} cannot be made: {str(notes)!r} is a file" in err
+        assert "moving" not in err
+        assert snapshot(tmp_path) == before
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("new_out", [False, True])
+def test_a_rename_that_fails_undoes_the_others_and_leaves_no_temporary_folder(
+    course, tmp_path, monkeypatch, capsys, new_out
+):
+    out = tmp_path / "student"
+    if not new_out:
+        assert main([str(course), str(out)]) == 0
+        (course / "04_new.ipynb").write_bytes((course / "01_fixture.ipynb").read_bytes())
+    before = snapshot(out)
+    real = os.replace
+    calls = []
+
+    def failing(src, dst, *args, **kwargs):
+        calls.append(dst)
+        if len(calls) == 3 or new_out:  # the second notebook's move, or the folder's
+            raise PermissionError(13, "Permission denied", str(dst))
+        return real(src, dst, *args, **kwargs)
+
+    monkeypatch.setattr(os, "replace", failing)
+    capsys.readouterr()
+    assert main([str(course), str(out), "--force"]) == 1
+    err = capsys.readouterr().err
+    assert "Permission denied" in err and "Traceback" not in err
+    if not new_out:
+        assert "were undone, so OUT_DIR is as it was" in err
+    assert snapshot(out) == before  # the first notebook's new version was taken back
+    assert leftovers(tmp_path) == []
+
+
+def test_an_interrupted_run_leaves_no_temporary_folder(course, tmp_path, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(nbformat, "writes", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        main([str(course), str(tmp_path / "student")])
+    assert leftovers(tmp_path) == []
+    assert not (tmp_path / "student").exists()
+
+
+def test_a_folder_that_cannot_be_written_is_reported_up_front(
+    course, tmp_path, monkeypatch, capsys
+):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    before = snapshot(out)
+    real = os.access
+    readonly = out / "part2"  # as after chmod a-w (which root would not notice)
+    monkeypatch.setattr(
+        os, "access", lambda path, mode, **kw: Path(path) != readonly and real(path, mode, **kw)
+    )
+    capsys.readouterr()
+    assert main([str(course), str(out), "--force"]) == 1
+    err = capsys.readouterr().err
+    assert "cannot write into 1 folder(s)" in err and str(readonly) in err
+    assert "nothing was written" in err
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+def test_a_link_that_appears_in_the_temporary_folder_is_never_written_through(
+    course, tmp_path, monkeypatch, capsys
+):
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    real = nbformat.writes
+    calls = []
+
+    def planting(nb, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:  # before part2/ is made there: a link in its place
+            (scratch,) = [p for p in tmp_path.iterdir() if "course-release" in p.name]
+            (scratch / "part2").symlink_to(elsewhere, target_is_directory=True)
+        return real(nb, *args, **kwargs)
+
+    monkeypatch.setattr(nbformat, "writes", planting)
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 1
+    assert "a link where a real folder must be" in capsys.readouterr().err
+    assert list(elsewhere.iterdir()) == []
+    assert not out.exists()
+    assert leftovers(tmp_path) == []
+
+
+def test_a_link_in_source_that_leads_into_out_is_refused(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    before = snapshot(tmp_path)
+    links = {
+        course / "again": out,  # would release the student versions into student/again/
+        course / "up": tmp_path,  # holds OUT
+        course / "03_old.ipynb": out / "01_fixture.ipynb",
+    }
+    for link, target in links.items():
+        link.symlink_to(target, target_is_directory=target.is_dir())
+        capsys.readouterr()
+        assert main([str(course), str(out), "--force"]) == 1
+        err = capsys.readouterr().err
+        assert "lead into OUT_DIR" in err and str(link) in err
+        link.unlink()
+        assert snapshot(tmp_path) == before
+
+
+def test_a_leftover_inside_out_is_removed_by_the_next_run(course, tmp_path):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    # what a run killed on a mount point leaves: its temporary folder is inside OUT
+    leftover = out / ".course-release-abc123"
+    (leftover / "part2").mkdir(parents=True)
+    (leftover / ".course-release-incomplete").write_text("unfinished\n")
+    (leftover / "part2" / "02_fixture.ipynb").write_text("half a notebook")
+    assert main([str(course), str(out), "--force"]) == 0
+    assert not leftover.exists()
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="needs Linux mounts")
+def test_out_that_is_source_under_another_name_is_refused(course, tmp_path):
+    # On a case-insensitive file system `Source` is `source`; on Linux a second mount of the
+    # same folder is the same: the names differ, the folder is one.
+    alias = tmp_path / "Source"
+    alias.mkdir()
+    before = snapshot(course)
+
+    def run() -> int:
+        bind_mount(course, alias)
+        return main([str(course), str(alias), "--force"])
+
+    code, text = in_a_child(run, mounts=True)
+    assert code == 1, text
+    assert "OUT_DIR is SOURCE_DIR" in text
+    assert snapshot(course) == before
+    assert leftovers(tmp_path) == []
 
 
 def test_think_answers_in_markdown_become_your_answer_here():
