@@ -319,7 +319,7 @@ def _notebooks(source: Path, out: Path) -> tuple[list[tuple[Path, Path]], list[s
     seen: set[Path] = set()
 
     def walk(folder: Path, rel: Path) -> None:
-        real = folder.resolve()
+        real = _real(folder)
         if real in seen:
             notes.append(f"skipped {folder}: a link to a folder already searched ({real})")
             return
@@ -334,8 +334,8 @@ def _notebooks(source: Path, out: Path) -> tuple[list[tuple[Path, Path]], list[s
             if entry.is_dir():  # follows a link to a folder
                 walk(entry, rel / entry.name)
             elif entry.name.endswith(".ipynb") and entry.is_file():
-                if entry.is_symlink() and _inside(entry.resolve(), out):
-                    problems.append(f"{entry} -> {entry.resolve()}, which is inside OUT_DIR")
+                if entry.is_symlink() and _inside(_real(entry), out):
+                    problems.append(f"{entry} -> {_real(entry)}, which is inside OUT_DIR")
                 else:
                     found.append((entry, rel / entry.name))
             elif entry.name.endswith(".ipynb"):
@@ -348,6 +348,14 @@ def _notebooks(source: Path, out: Path) -> tuple[list[tuple[Path, Path]], list[s
 def _error(message: str) -> int:
     print(f"course-release: error: {message}", file=sys.stderr)
     return 1
+
+
+def _real(path: Path) -> Path:
+    """``path`` with every link resolved; a link loop is left as it is (not an error here)."""
+    try:
+        return path.resolve()
+    except (OSError, RuntimeError):  # RuntimeError: Python < 3.13 on a symlink loop
+        return Path(os.path.abspath(path))
 
 
 def _file_key(path: Path) -> tuple[int, int] | None:
@@ -609,7 +617,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"OUT_DIR {str(out)!r} cannot be made: {str(above)!r} is {what}, not a folder. "
             "Give a folder that exists or can be made."
         )
-    src_real, out_real = source.resolve(), out.resolve()
+    src_real, out_real = _real(source), _real(out)
     if _inside(out_real, src_real) and _inside(src_real, out_real):
         return _error(
             "OUT_DIR is SOURCE_DIR; the student versions would overwrite the solutions. "
@@ -627,7 +635,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             "would sit beside the solutions (and be released again next time). Give a folder "
             "outside it."
         )
-    found, notes, problems = _notebooks(source, out_real)
+    try:
+        found, notes, problems = _notebooks(source, out_real)
+    except OSError as exc:  # a folder that cannot be listed: no release with notebooks missing
+        return _error(f"cannot search SOURCE_DIR {str(source)!r} ({exc}); nothing was written")
     for note in notes:
         print(f"course-release: {note}", file=sys.stderr)
     if problems:
@@ -656,9 +667,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     targets = [out / rel for rel in rels]
     sources = {_file_key(path) for path, _ in found}
     into_source = [
-        f"{t} -> {t.resolve()}"
+        f"{t} -> {_real(t)}"
         for t in targets
-        if _inside(t.resolve(), src_real) or (os.path.lexists(t) and _file_key(t) in sources)
+        if _inside(_real(t), src_real) or (os.path.lexists(t) and _file_key(t) in sources)
     ]
     if into_source:
         listed = "\n  ".join(into_source)

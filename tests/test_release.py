@@ -1041,3 +1041,51 @@ def test_a_new_out_folder_gets_the_usual_permissions(course, tmp_path):
     usual.mkdir()
     assert (out.stat().st_mode & 0o777) == (usual.stat().st_mode & 0o777)
     assert ((out / "part2").stat().st_mode & 0o777) == (usual.stat().st_mode & 0o777)
+
+
+def test_a_link_loop_in_out_is_a_message_or_replaced_with_force(course, tmp_path, capsys):
+    out = tmp_path / "student"
+    out.mkdir()
+    loop = out / "01_fixture.ipynb"
+    loop.symlink_to(loop)  # leads to itself
+    assert main([str(course), str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "refusing to overwrite 1 existing file(s)" in err and str(loop) in err
+    assert main([str(course), str(out), "--force"]) == 0
+    assert not loop.is_symlink() and "NotImplementedError" in loop.read_text()
+
+
+def test_a_source_folder_that_cannot_be_read_stops_the_run(course, tmp_path, monkeypatch, capsys):
+    real = Path.iterdir
+
+    def iterdir(self):
+        if self.name == "part2":  # as after chmod a-r (which root would not notice)
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self)
+
+    monkeypatch.setattr(Path, "iterdir", iterdir)
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "cannot search SOURCE_DIR" in err and "Permission denied" in err
+    assert "nothing was written" in err and "Traceback" not in err
+    assert not out.exists() and leftovers(tmp_path) == []
+
+
+def test_out_that_is_a_link_gets_the_notebooks_in_the_folder_it_leads_to(course, tmp_path):
+    shared = tmp_path / "hub" / "student"
+    shared.mkdir(parents=True)
+    out = tmp_path / "student"
+    out.symlink_to(shared, target_is_directory=True)
+    before = snapshot(tmp_path / "hub")
+    assert main([str(course), str(out)]) == 0
+    assert out.is_symlink()  # OUT itself stays the link the instructor made
+    written = sorted(p.relative_to(shared).as_posix() for p in shared.rglob("*.ipynb"))
+    assert written == ["01_fixture.ipynb", "part2/02_fixture.ipynb"]
+    changed = set(snapshot(tmp_path / "hub")) - set(before)
+    assert changed == {
+        "student/01_fixture.ipynb",
+        "student/part2",
+        "student/part2/02_fixture.ipynb",
+    }
+    assert leftovers(tmp_path) == []
