@@ -4,6 +4,7 @@ attempted yet"."""
 
 from __future__ import annotations
 
+import asyncio
 import ctypes
 import importlib.util
 import json
@@ -353,36 +354,48 @@ def test_module_runs_as_a_script(course, tmp_path):
 # --------------------------------------------------------------------------------------
 
 
-def execute(nb, cwd: Path, env: dict[str, str]) -> nbformat.NotebookNode:
+async def execute(nb, cwd: Path, env: dict[str, str]) -> nbformat.NotebookNode:
+    """``nb`` run in a fresh python3 kernel started with the environment ``env``."""
     from nbclient import NotebookClient
 
     nb = nbformat.from_dict(json.loads(json.dumps(nb)))
     nb.cells.insert(0, new_code_cell("import sys\nprint(sys.executable)"))
-    old = {k: os.environ.get(k) for k in env}
-    os.environ.update({k: v for k, v in env.items() if v is not None})
-    for k, v in env.items():
-        if v is None:
-            os.environ.pop(k, None)
-    try:
-        client = NotebookClient(
-            nb,
-            kernel_name="python3",
-            timeout=120,
-            allow_errors=True,
-            resources={"metadata": {"path": str(cwd)}},
-        )
-        client.execute()
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
+    client = NotebookClient(
+        nb,
+        kernel_name="python3",
+        timeout=120,
+        allow_errors=True,
+        resources={"metadata": {"path": str(cwd)}},
+    )
+    await client.async_execute(env=env)
     printed = nb.cells.pop(0).outputs[0]["text"].strip()
     assert Path(printed).resolve() == Path(sys.executable).resolve(), (
         f"the python3 kernel runs {printed}, not this venv's {sys.executable}"
     )
     return nb
+
+
+@pytest.fixture(scope="module")
+def executed(tmp_path_factory) -> dict[str, nbformat.NotebookNode]:
+    """The fixture notebook and its student version (also in strict mode), run to the end.
+
+    The three kernels run side by side (each waits for its kernel most of the time), each in
+    a fresh process with its own environment, as three separate runs would.
+    """
+    cwd = tmp_path_factory.mktemp("kernels")
+    source = fixture_notebook()
+    student = release_notebook(source)
+    lax = {k: v for k, v in os.environ.items() if k != checks.STRICT_ENV}
+    runs = {
+        "source": (source, lax),
+        "student": (student, lax),
+        "strict": (student, {**lax, checks.STRICT_ENV: "1"}),
+    }
+
+    async def side_by_side():
+        return await asyncio.gather(*(execute(nb, cwd, env) for nb, env in runs.values()))
+
+    return dict(zip(runs, asyncio.run(side_by_side())))
 
 
 def errors(nb):
@@ -403,24 +416,23 @@ def check_outputs(nb):
     return texts
 
 
-def test_student_version_runs_top_to_bottom_with_every_check_not_attempted(tmp_path):
-    source = fixture_notebook()
-    ran = execute(source, tmp_path, {checks.STRICT_ENV: None})
+def test_student_version_runs_top_to_bottom_with_every_check_not_attempted(executed):
+    ran = executed["source"]
     assert errors(ran) == []
     assert [t.split(":")[0] for t in check_outputs(ran)] == [
         "[forward] Correct",
         "[reachable] Correct",
     ]
 
-    student = execute(release_notebook(source), tmp_path, {checks.STRICT_ENV: None})
+    student = executed["student"]
     assert errors(student) == []
     texts = check_outputs(student)
     assert len(texts) == 2
     assert all("not attempted yet" in t.lower() for t in texts), texts
 
 
-def test_in_strict_mode_a_check_fails_its_cell_without_a_library_traceback(tmp_path):
-    student = execute(release_notebook(fixture_notebook()), tmp_path, {checks.STRICT_ENV: "1"})
+def test_in_strict_mode_a_check_fails_its_cell_without_a_library_traceback(executed):
+    student = executed["strict"]
     failed = errors(student)
     assert len(failed) == 2  # the two check cells; nbgrader gives them no points
     for err in failed:
