@@ -51,6 +51,7 @@ __all__ = [
     "available_bytes",
     "ByteCache",
     "byte_cached",
+    "array_parts",
     "cache_budget",
     "set_cache_budget",
     "cached_bytes",
@@ -304,6 +305,8 @@ class ByteCache:
     parts : callable
         ``parts(value)`` gives the memory an entry keeps alive as ``{id(obj): nbytes}``; an
         object kept by several entries (a C-space under several fields) counts once.
+    maxsize : int, optional
+        At most this many entries as well (the least recently used goes first).
 
     Examples
     --------
@@ -314,8 +317,9 @@ class ByteCache:
     (True, 1)
     """
 
-    def __init__(self, parts: Callable[[Any], dict[int, int]]) -> None:
+    def __init__(self, parts: Callable[[Any], dict[int, int]], maxsize: int | None = None) -> None:
         self._parts = parts
+        self._maxsize = maxsize
         self._entries: OrderedDict[Hashable, list[Any]] = OrderedDict()
         _CACHES.add(self)
 
@@ -331,6 +335,8 @@ class ByteCache:
             return entry[0]
         value = make()
         self._entries[key] = [value, next(_CLOCK)]
+        if self._maxsize is not None and len(self._entries) > self._maxsize:
+            self._entries.popitem(last=False)
         trim_caches()
         return value
 
@@ -352,6 +358,19 @@ def _usage() -> tuple[dict[int, int], list[tuple[int, ByteCache, Hashable, dict[
             every.update(parts)
             entries.append((used, cache, key, parts))
     return every, entries
+
+
+def array_parts(value: Any) -> dict[int, int]:
+    """``parts`` of a :class:`ByteCache` of arrays, or of tuples of them.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> list(array_parts((np.zeros(2), 1.0)).values())
+    [16]
+    """
+    items = value if isinstance(value, tuple) else (value,)
+    return {id(a): int(a.nbytes) for a in items if hasattr(a, "nbytes")}
 
 
 def cached_bytes() -> int:
@@ -384,8 +403,12 @@ def trim_caches() -> None:
             return
 
 
-def byte_cached(parts: Callable[[Any], dict[int, int]]) -> Callable[[Callable[..., T]], Any]:
+def byte_cached(
+    parts: Callable[[Any], dict[int, int]], maxsize: int | None = None
+) -> Callable[[Callable[..., T]], Any]:
     """Decorator: cache a function of hashable arguments in a :class:`ByteCache`.
+
+    ``parts`` and ``maxsize`` as for :class:`ByteCache`.
 
     The wrapper has ``cache_clear()`` and ``cache`` (the :class:`ByteCache`), like
     :func:`functools.lru_cache`.
@@ -401,7 +424,7 @@ def byte_cached(parts: Callable[[Any], dict[int, int]]) -> Callable[[Callable[..
     """
 
     def decorate(fn: Callable[..., T]) -> Any:
-        cache = ByteCache(parts)
+        cache = ByteCache(parts, maxsize)
 
         @functools.wraps(fn)
         def wrapper(*args: Any) -> T:

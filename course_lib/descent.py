@@ -32,10 +32,12 @@ since it asks the arm.
 
 The force is the field's exact :meth:`PotentialField.force` (a KD-tree look-up of the
 obstacle points within ``rho0``, skipped for configurations provably farther than ``rho0``
-from every obstacle point), not an interpolation of :meth:`PotentialField.grid`. Both
-:func:`gradient_descent` and :func:`descent_outcomes` use one stepping routine, so their
-results agree exactly; their five parameters (``step``, ``max_iters``, ``tol``,
-``window``, ``min_progress``) are one :class:`DescentOptions`. Timings are in
+from every obstacle point), not an interpolation of :meth:`PotentialField.grid`. The step
+and each stop rule are written once (``_step``, ``_reached``, ``_moving``, ``_stop``), in
+operations that :func:`descent_outcomes` applies to arrays over many starts and
+:func:`gradient_descent` to the Python floats of its one start, so their results agree to
+the bit; their five parameters (``step``, ``max_iters``, ``tol``, ``window``,
+``min_progress``) are one :class:`DescentOptions`. Timings are in
 ``benchmarks/bench_field_descent.py``.
 
 Memory: the buffers (the progress window over every start, the swept-cell test, the
@@ -47,6 +49,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,7 +58,7 @@ from ._budget import check_memory
 from ._constants import TWO_PI
 from ._validate import configuration, configurations, instance, integer, number
 from .cspace import CSpace
-from .potential import PotentialField
+from .potential import _ARRAYS, _FLOATS, PotentialField
 from .result import PlanResult
 
 __all__ = ["gradient_descent", "descent_outcomes", "basin_map", "DescentOptions", "STATUSES"]
@@ -162,132 +165,184 @@ def _swept_hits(cs: CSpace, p: NDArray, q: NDArray) -> tuple[NDArray, NDArray]:
     t = np.sort(np.concatenate(ts, axis=1), axis=1)
     mid = 0.5 * (t[:, :-1] + t[:, 1:])
     pieces = p[:, None, :] + mid[..., None] * d[:, None, :]
-    occupied = _occupied_at(cs, pieces)
+    occupied = _occupied_at(_ARRAYS, cs, pieces[..., 0], pieces[..., 1])
     hit = occupied.any(axis=1)
     first_piece = np.argmax(occupied, axis=1)
     return hit, pieces[np.arange(len(p)), first_piece]
 
 
-def _occupied_at(cs: CSpace, q: NDArray) -> NDArray[np.bool_]:
-    """``~cs.is_free(q)`` for the descent's own (finite) configurations, unchecked."""
-    k = np.rint(np.mod(q, TWO_PI) / cs.step).astype(np.intp) % cs.n
-    return cs.occupied[k[..., 0], k[..., 1]]
+# -- the rules of one step, each written once ---------------------------------------------------
+# Each is a function of the operations of course_lib.potential._ARRAYS (the batch of
+# descent_outcomes, one value per running start) or _FLOATS (the one descent of
+# gradient_descent, in Python floats: arrays of one row would cost most of its time), so
+# both give the same bits. The codes index STATUSES; _GOING is a descent still running.
+_REACHED, _LOCAL_MINIMUM, _COLLISION, _MAX_ITERATIONS = range(len(STATUSES))
+_GOING = -1
 
 
-def _step_crosses(cs: CSpace, p: NDArray, q: NDArray) -> tuple[NDArray, NDArray]:
-    """:func:`_swept_hits`, sparing the steps that provably cross no other cell.
+def _distance(xp: Any, da: Any, db: Any) -> Any:
+    return xp.sqrt(da * da + db * db)
 
-    A step between two cells that are the same or share an edge lies in their union, a
-    rectangle; one between diagonal neighbours lies in their 2 x 2 block, so it can only
-    cross the two other cells of the block. Only steps longer than that, or diagonal ones
-    with an occupied cell in the block, take the full test.
+
+def _reached(xp: Any, a: Any, b: Any, goal: tuple[float, float], tol: float) -> Any:
+    """The ``"reached"`` rule: within ``tol`` of the goal."""
+    return _distance(xp, a - goal[0], b - goal[1]) <= tol
+
+
+def _moving(norm: Any) -> Any:
+    """Whether the force can be followed (``"local_minimum"`` without a step when not)."""
+    return (norm > 0) & (norm < math.inf)
+
+
+def _occupied_at(xp: Any, cs: CSpace, a: Any, b: Any) -> Any:
+    """``~cs.is_free`` for the descent's own (finite) configurations, unchecked."""
+    h, n = cs.step, cs.n
+    return cs.occupied[xp.index((a % TWO_PI) / h) % n, xp.index((b % TWO_PI) / h) % n]
+
+
+def _step(
+    xp: Any, cs: CSpace, a: Any, b: Any, fa: Any, fb: Any, norm: Any, step: float
+) -> tuple[Any, Any, Any]:
+    """One step of length ``step`` along the force ``(fa, fb)`` from ``(a, b)``, and the
+    ``"collision"`` rule: returns the new configuration (moved back to the first point in
+    an occupied cell the step crossed, when its end is free) and whether it collides.
+
+    A step between two cells that are the same or share an edge lies in their union; one
+    between diagonal neighbours lies in their 2 x 2 block, so it can only cross the block's
+    two other cells. Only longer steps, or diagonal ones with an occupied cell in the block,
+    take the swept-cells test (:func:`_swept_hits`).
     """
-    n = cs.n
-    a = np.rint(p / cs.step).astype(np.intp)
-    b = np.rint(q / cs.step).astype(np.intp)
-    d = np.abs(b - a)
-    far = (d[:, 0] > 1) | (d[:, 1] > 1)
-    diagonal = (d[:, 0] == 1) & (d[:, 1] == 1)
-    occ = cs.occupied
-    corner = occ[b[:, 0] % n, a[:, 1] % n] | occ[a[:, 0] % n, b[:, 1] % n]
-    risky = np.flatnonzero(far | (diagonal & corner))
-    crossed = np.zeros(len(p), dtype=bool)
-    inside = q.copy()
-    if risky.size:
-        crossed[risky], inside[risky] = _swept_hits(cs, p[risky], q[risky])
-    return crossed, inside
+    scale = step / norm
+    na, nb = a + scale * fa, b + scale * fb
+    hit = _occupied_at(xp, cs, na, nb)
+    h, n, occ = cs.step, cs.n, cs.occupied
+    ia, ib, ja, jb = xp.index(a / h), xp.index(b / h), xp.index(na / h), xp.index(nb / h)
+    d0, d1 = abs(ja - ia), abs(jb - ib)
+    corner = occ[ja % n, ib % n] | occ[ia % n, jb % n]
+    risky = (d0 > 1) | (d1 > 1) | ((d0 == 1) & (d1 == 1) & corner)
+    crossed, inside_a, inside_b = _swept(xp, cs, a, b, na, nb, risky)
+    jumped = crossed & xp.not_(hit)  # the step's end is free but it passed an occupied cell
+    return xp.where(jumped, inside_a, na), xp.where(jumped, inside_b, nb), hit | crossed
 
 
-def _descend(
-    field: PotentialField, starts: NDArray[np.float64], opts: DescentOptions, record: bool
-) -> tuple[NDArray, NDArray, NDArray, NDArray | None]:
-    """The descent from every row of ``starts`` at once.
+def _swept(
+    xp: Any, cs: CSpace, a: Any, b: Any, na: Any, nb: Any, risky: Any
+) -> tuple[Any, Any, Any]:
+    """:func:`_swept_hits` of the ``risky`` steps: ``(crossed, first point inside)``."""
+    if xp.scalar:
+        if not risky:
+            return False, na, nb
+        crossed, inside = _swept_hits(cs, np.array([[a, b]]), np.array([[na, nb]]))
+        return bool(crossed[0]), float(inside[0, 0]), float(inside[0, 1])
+    rows = np.flatnonzero(risky)
+    crossed = np.zeros(len(a), dtype=bool)
+    inside_a, inside_b = na.copy(), nb.copy()
+    if rows.size:
+        p = np.stack([a[rows], b[rows]], axis=-1)
+        hits, inside = _swept_hits(cs, p, np.stack([na[rows], nb[rows]], axis=-1))
+        crossed[rows] = hits
+        inside_a[rows], inside_b[rows] = inside[:, 0], inside[:, 1]
+    return crossed, inside_a, inside_b
 
-    Returns ``(status, final, iterations, trail)``; ``trail`` is the ``(steps + 1, 2)`` path
-    of the first start when ``record`` (used with ``K == 1``), else None.
+
+def _stop(
+    xp: Any,
+    hit: Any,
+    a: Any,
+    b: Any,
+    goal: tuple[float, float],
+    tol: float,
+    back: tuple[Any, Any] | None,
+    threshold: float,
+) -> Any:
+    """The stop rules after a step, in the module docstring's order: ``"collision"``, then
+    ``"reached"``, then ``"local_minimum"`` when ``back`` (the position ``window`` steps
+    ago) is given and the net displacement since is below ``threshold``; else :data:`_GOING`.
     """
-    cs = field.cspace
-    goal = field.goal
-    step, tol, window = opts.step, opts.tol, opts.window
-    k = len(starts)
-    # The progress rule needs the last `window` positions of every start; it can only fire
-    # after `window` steps, so a window longer than max_iters needs no buffer at all.
-    progress = window <= opts.max_iters
-    pieces = 2 * _crossings(step * (1 + 1e-9), cs.step) + 1
+    reached = _reached(xp, a, b, goal, tol)
+    slow = False if back is None else _distance(xp, a - back[0], b - back[1]) < threshold
+    if xp.scalar:
+        return _COLLISION if hit else _REACHED if reached else _LOCAL_MINIMUM if slow else _GOING
+    code = np.where(slow, _LOCAL_MINIMUM, _GOING)
+    return np.where(hit, _COLLISION, np.where(reached, _REACHED, code))
+
+
+def _check_buffers(field: PotentialField, k: int, opts: DescentOptions, progress: bool) -> None:
+    pieces = 2 * _crossings(opts.step * (1 + 1e-9), field.cspace.step) + 1
+    window = opts.window
     check_memory(
         f"the descent's buffers ({k:,} starts, a progress window of "
         f"{window + 1 if progress else 0:,} positions, {pieces} swept pieces per step)",
         8 * k * (2 * (window + 1) * progress + 8 * pieces + 12),
     )
-    if k == 1 and record:  # one descent, as gradient_descent: the same steps in floats
-        return _descend_one(field, starts, opts, progress)
-    q = starts.copy()
-    status = np.full(k, "", dtype="<U14")
+
+
+def _descend(
+    field: PotentialField, starts: NDArray[np.float64], opts: DescentOptions
+) -> tuple[NDArray, NDArray, NDArray]:
+    """The descent from every row of ``starts`` at once, by the rules above on arrays over
+    the starts still running. Returns ``(status, final, iterations)``."""
+    cs = field.cspace
+    goal = (float(field.goal[0]), float(field.goal[1]))
+    step, tol, window = opts.step, opts.tol, opts.window
+    k = len(starts)
+    # The progress rule needs the last `window` positions of every start; it can only fire
+    # after `window` steps, so a window longer than max_iters needs no buffer at all.
+    progress = window <= opts.max_iters
+    _check_buffers(field, k, opts, progress)
+    a, b = starts[:, 0].copy(), starts[:, 1].copy()
+    code = np.full(k, _GOING, dtype=np.intp)
     iterations = np.zeros(k, dtype=np.intp)
-    d = q - goal
-    done = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) <= tol
-    status[done] = "reached"
-    active = np.flatnonzero(~done)
-    history = np.empty((window + 1, k, 2)) if progress else np.empty((0, k, 2))
+    code[_reached(_ARRAYS, a, b, goal, tol)] = _REACHED
+    active = np.flatnonzero(code == _GOING)
+    history = np.empty((window + 1, 2, k)) if progress else np.empty((0, 2, k))
     if progress:
-        history[0] = q
-    trail = _Trail(q[0]) if record and k else None
+        history[0] = a, b
     threshold = opts.min_progress * window * step
     for t in range(1, opts.max_iters + 1):
         if active.size == 0:
             break
-        qa = q[active]
-        f = field.force(qa)
-        norm = np.sqrt(f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1])
-        stuck = ~(norm > 0) | ~np.isfinite(norm)
-        if np.any(stuck):
-            status[active[stuck]] = "local_minimum"
-            keep = ~stuck
-            active, qa, f, norm = active[keep], qa[keep], f[keep], norm[keep]
+        aa, ba = a[active], b[active]
+        f = field.force(np.stack([aa, ba], axis=-1))
+        fa, fb = f[:, 0], f[:, 1]
+        norm = _distance(_ARRAYS, fa, fb)
+        moving = _moving(norm)
+        if not np.all(moving):
+            code[active[~moving]] = _LOCAL_MINIMUM
+            active, aa, ba, fa, fb, norm = (x[moving] for x in (active, aa, ba, fa, fb, norm))
             if active.size == 0:
                 break
-        new = qa + (step / norm)[:, None] * f
-        hit = _occupied_at(cs, new)
-        crossed, inside = _step_crosses(cs, qa, new)
-        jumped = crossed & ~hit  # the step's end is free but it passed an occupied cell
-        new[jumped] = inside[jumped]
-        hit |= crossed
-        q[active] = new
+        na, nb, hit = _step(_ARRAYS, cs, aa, ba, fa, fb, norm, step)
+        a[active], b[active] = na, nb
         iterations[active] = t
+        back = None
         if progress:
-            history[t % (window + 1), active] = new
-        if trail is not None:
-            trail.append(new[0])
-        d = new - goal
-        arrived = ~hit & (np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) <= tol)
-        if progress and t >= window:
-            back = history[(t - window) % (window + 1), active]
-            m = new - back
-            slow = np.sqrt(m[:, 0] * m[:, 0] + m[:, 1] * m[:, 1]) < threshold
-            slow &= ~hit & ~arrived
-        else:
-            slow = np.zeros(active.size, dtype=bool)
-        status[active[hit]] = "collision"
-        status[active[arrived]] = "reached"
-        status[active[slow]] = "local_minimum"
-        active = active[~(hit | arrived | slow)]
-    status[active] = "max_iterations"
-    return status, q, iterations, None if trail is None else trail.array()
+            history[t % (window + 1), 0, active] = na
+            history[t % (window + 1), 1, active] = nb
+            if t >= window:
+                old = history[(t - window) % (window + 1)]
+                back = old[0, active], old[1, active]
+        stop = _stop(_ARRAYS, hit, na, nb, goal, tol, back, threshold)
+        done = stop != _GOING
+        code[active[done]] = stop[done]
+        active = active[~done]
+    code[active] = _MAX_ITERATIONS
+    return np.array(STATUSES, dtype="<U14")[code], np.stack([a, b], axis=-1), iterations
 
 
 def _descend_one(
-    field: PotentialField, starts: NDArray[np.float64], opts: DescentOptions, progress: bool
-) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """:func:`_descend` for one recorded start, in Python floats: the same operations in the
-    same order, so the same bits, without the per-step overhead of arrays of one row (the
-    descent explorer redraws a whole descent for every change of a slider)."""
+    field: PotentialField, start: NDArray[np.float64], opts: DescentOptions
+) -> tuple[str, NDArray, int]:
+    """One descent from ``start``, recorded, by the same rules on Python floats (the same
+    bits as :func:`_descend`). Returns ``(status, path, iterations)``."""
     cs = field.cspace
-    occ, n, h = cs.occupied, cs.n, cs.step
-    ga, gb = float(field.goal[0]), float(field.goal[1])
+    goal = (float(field.goal[0]), float(field.goal[1]))
     step, tol, window = opts.step, opts.tol, opts.window
+    progress = window <= opts.max_iters
+    _check_buffers(field, 1, opts, progress)
     threshold = opts.min_progress * window * step
     if field.aggregate == "max":
-        one = field._evaluate_one_max
+        one = field._evaluate_one
 
         def force(a: float, b: float) -> tuple[float, float]:
             _, fa, fb = one(a, b)
@@ -298,60 +353,30 @@ def _descend_one(
             f = field.force(np.array([[a, b]]))
             return float(f[0, 0]), float(f[0, 1])
 
-    a, b = float(starts[0, 0]), float(starts[0, 1])
-    trail = _Trail(starts[0])
+    a, b = float(start[0]), float(start[1])
+    trail = _Trail(start)
     history = [(a, b)] * (window + 1) if progress else []
-    status, iterations = "max_iterations", 0
-    da, db = a - ga, b - gb
-    if math.sqrt(da * da + db * db) <= tol:
-        status = "reached"
-    else:
-        for t in range(1, opts.max_iters + 1):
-            fa, fb = force(a, b)
-            norm = math.sqrt(fa * fa + fb * fb)
-            if not norm > 0 or not math.isfinite(norm):
-                status = "local_minimum"
-                break
-            scale = step / norm
-            na, nb = a + scale * fa, b + scale * fb
-            # _occupied_at and _step_crosses of the batch, one row
-            hit = bool(occ[round((na % TWO_PI) / h) % n, round((nb % TWO_PI) / h) % n])
-            ia, ib, ja, jb = round(a / h), round(b / h), round(na / h), round(nb / h)
-            d0, d1 = abs(ja - ia), abs(jb - ib)
-            if (
-                d0 > 1
-                or d1 > 1
-                or (d0 == 1 and d1 == 1 and (occ[ja % n, ib % n] or occ[ia % n, jb % n]))
-            ):
-                crossed, inside = _swept_hits(cs, np.array([[a, b]]), np.array([[na, nb]]))
-                if crossed[0]:
-                    if not hit:  # the step's end is free but it passed an occupied cell
-                        na, nb = float(inside[0, 0]), float(inside[0, 1])
-                    hit = True
-            a, b = na, nb
-            iterations = t
-            if progress:
-                history[t % (window + 1)] = (a, b)
-            trail.append((a, b))
-            da, db = a - ga, b - gb
-            if hit:
-                status = "collision"
-                break
-            if math.sqrt(da * da + db * db) <= tol:
-                status = "reached"
-                break
-            if progress and t >= window:
-                ba, bb = history[(t - window) % (window + 1)]
-                ma, mb = a - ba, b - bb
-                if math.sqrt(ma * ma + mb * mb) < threshold:
-                    status = "local_minimum"
-                    break
-    return (
-        np.array([status], dtype="<U14"),
-        np.array([[a, b]]),
-        np.array([iterations], dtype=np.intp),
-        trail.array(),
-    )
+    code = _REACHED if _reached(_FLOATS, a, b, goal, tol) else _GOING
+    t = 0
+    while code == _GOING and t < opts.max_iters:
+        t += 1
+        fa, fb = force(a, b)
+        norm = _distance(_FLOATS, fa, fb)
+        if not _moving(norm):
+            code = _LOCAL_MINIMUM
+            t -= 1
+            break
+        a, b, hit = _step(_FLOATS, cs, a, b, fa, fb, norm, step)
+        trail.append((a, b))
+        back = None
+        if progress:
+            history[t % (window + 1)] = (a, b)
+            if t >= window:
+                back = history[(t - window) % (window + 1)]
+        code = _stop(_FLOATS, hit, a, b, goal, tol, back, threshold)
+    if code == _GOING:
+        code = _MAX_ITERATIONS
+    return STATUSES[code], trail.array(), t
 
 
 class _Trail:
@@ -436,9 +461,8 @@ def gradient_descent(
     instance("field", field, PotentialField)
     opts = DescentOptions(step, max_iters, tol, window=window, min_progress=min_progress)
     q0 = _check_starts(field, configuration("start", start)[None, :])
-    status, _, iterations, path = _descend(field, q0, opts, record=True)
-    assert path is not None
-    return PlanResult(str(status[0]), path, int(iterations[0]))
+    status, path, iterations = _descend_one(field, q0[0], opts)
+    return PlanResult(status, path, iterations)
 
 
 def descent_outcomes(
@@ -485,7 +509,7 @@ def descent_outcomes(
     instance("field", field, PotentialField)
     opts = DescentOptions(step, max_iters, tol, window=window, min_progress=min_progress)
     q0 = _check_starts(field, starts)
-    status, final, _, _ = _descend(field, q0, opts, record=False)
+    status, final, _ = _descend(field, q0, opts)
     return status, final
 
 

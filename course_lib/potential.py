@@ -45,7 +45,14 @@ from scipy import fft as sfft
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from ._budget import check_memory
+from ._budget import (
+    MemoryBudgetError,
+    allocating,
+    array_parts,
+    byte_cached,
+    check_memory,
+    trim_caches,
+)
 from ._constants import AGGREGATES, TWO_PI
 from ._validate import (
     choice,
@@ -70,6 +77,110 @@ _HALF_DIAGONAL = math.sqrt(0.5) * (1 + 1e-9)
 
 #: Cells whose candidate obstacle points one field keeps (a descent visits a few hundred).
 _CANDIDATE_CELLS = 4096
+
+# Peak bytes of the geometry the exact queries build (measured, rounded up): the distance
+# transform per cell; the obstacle points (the indices of np.nonzero, the stacked pairs and
+# the read-only copy) and the KD-tree (its copy of the points, indices and nodes) per point.
+_EDT_BYTES = 36
+_POINT_BYTES = 48
+_TREE_BYTES = 36
+_KEPT_PER_CELL, _KEPT_PER_POINT = 8, 16  # the distances and the points, once built
+
+
+class _Arrays:
+    """The operations the field's and the descent's rules are written in, on float arrays.
+
+    Every rule (the force's terms, the reach of an obstacle point, the descent's step and
+    stop rules) is one function of these operations and of ``+ - * / < <= & |``, called with
+    :data:`_ARRAYS` by the batch paths and with :data:`_FLOATS` for one configuration (each
+    step of :func:`~course_lib.descent.gradient_descent`, where arrays of one row would cost
+    most of the time). IEEE arithmetic, ``sqrt`` and round-half-to-even are the same on both,
+    so both give the same bits.
+    """
+
+    scalar = False
+    sqrt = staticmethod(np.sqrt)
+    where = staticmethod(np.where)
+    not_ = staticmethod(np.logical_not)
+
+    @staticmethod
+    def index(x: Any) -> Any:
+        """The nearest integer of every ``x`` (half to even), as indices."""
+        return np.rint(x).astype(np.intp)
+
+    @staticmethod
+    def clipped_index(x: Any, n: int) -> Any:
+        """:meth:`index` clipped to ``0 .. n - 1``."""
+        return np.clip(np.rint(x), 0, n - 1).astype(np.intp)
+
+
+class _Floats:
+    """:class:`_Arrays` for Python floats and bools (one configuration)."""
+
+    scalar = True
+    sqrt = staticmethod(math.sqrt)
+
+    @staticmethod
+    def where(condition: Any, x: Any, y: Any) -> Any:
+        return x if condition else y
+
+    @staticmethod
+    def not_(condition: Any) -> bool:
+        return not condition
+
+    index = staticmethod(round)
+
+    @staticmethod
+    def clipped_index(x: float, n: int) -> int:
+        return min(max(round(x), 0), n - 1)
+
+
+_ARRAYS = _Arrays()
+_FLOATS = _Floats()
+
+
+def _attraction(zeta: float, da: Any, db: Any) -> tuple[Any, Any, Any]:
+    """Attractive potential and force at offsets ``(da, db) = q - goal`` (floats or arrays)."""
+    return 0.5 * zeta * (da * da + db * db), -zeta * da, -zeta * db
+
+
+def _terms(xp: Any, d0: Any, d1: Any, rho0: float, eta: float) -> tuple[Any, Any, Any, Any]:
+    """Repulsive potential and force of obstacle points at offsets ``(d0, d1) = q - q_k``.
+
+    The one home of the repulsive term (the grid's offset tables, the exact queries and one
+    configuration all use it). Returns ``(potential, f0, f1, on_point)``; terms with
+    ``rho >= rho0`` or ``rho == 0`` are zero (the latter flagged in ``on_point``).
+    """
+    rho = xp.sqrt(d0 * d0 + d1 * d1)
+    on_point = rho == 0
+    near = (rho < rho0) & xp.not_(on_point)
+    safe = xp.where(near, rho, 1.0)
+    gap = xp.where(near, 1.0 / safe - 1.0 / rho0, 0.0)
+    coef = eta * gap / (safe * safe * safe)
+    return 0.5 * eta * gap * gap, coef * d0, coef * d1, on_point
+
+
+def _within_reach(near: Any, off: Any, rho0: float) -> Any:
+    """Whether an obstacle point may lie within ``rho0`` of ``q``: with ``s`` its nearest
+    grid sample, ``off = |q - s|`` and ``near`` the distance from ``s`` to its nearest obstacle
+    point, the triangle inequality gives ``rho(q) >= near - off`` (a margin for round-off)."""
+    return near - off < rho0 * (1 + 1e-9) + 1e-12
+
+
+def geometry_nbytes(cspace: CSpace) -> int:
+    """Bytes of what the fields over ``cspace`` share (obstacle points, KD-tree, distances,
+    candidates), built so far; for the cache budget (:mod:`course_lib._budget`)."""
+    shared = _GEOMETRY.get(cspace)
+    if not shared:
+        return 0
+    total = 0
+    for key in ("points", "dist"):
+        if key in shared:
+            total += int(shared[key].nbytes)
+    if shared.get("tree") is not None:
+        total += _TREE_BYTES * int(shared["tree"].n)
+    total += 100 * sum(len(found) + 1 for found in shared.get("candidates", {}).values())
+    return total
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -162,6 +273,19 @@ class PotentialField:
                 "the goal must be a free configuration"
             )
         object.__setattr__(self, "goal", readonly(g))
+        if self.eta > 0 and "tree" not in _GEOMETRY.get(cspace, ()):
+            # refuse now what the first exact query would build (force, potential, a descent)
+            n, m = cspace.n, self._point_count
+            peak = max(
+                _EDT_BYTES * n * n, _KEPT_PER_CELL * n * n + (_KEPT_PER_POINT + _TREE_BYTES) * m
+            )
+            try:
+                check_memory(self._geometry_words("its distance grid and KD-tree"), peak)
+            except MemoryBudgetError as error:
+                raise MemoryBudgetError(
+                    f"{error} (a PotentialField builds them for force(), potential() and "
+                    "gradient_descent)"
+                ) from None
 
     def __repr__(self) -> str:
         return (
@@ -179,7 +303,20 @@ class PotentialField:
             cache = _GEOMETRY.setdefault(self.cspace, {})
         if key not in cache:
             cache[key] = make()
+            trim_caches()  # a cached C-space's geometry counts against the cache budget
         return cache[key]
+
+    @property
+    def _point_count(self) -> int:
+        """How many obstacle points there are (the occupied cells)."""
+        return self._shared("count", lambda: int(np.count_nonzero(self.cspace.occupied)))
+
+    def _geometry_words(self, what: str) -> str:
+        n = self.cspace.n
+        return (
+            f"a PotentialField over a {n} x {n} C-space ({self._point_count:,} obstacle "
+            f"points): {what}"
+        )
 
     @property
     def obstacle_points(self) -> NDArray[np.float64]:
@@ -190,8 +327,11 @@ class PotentialField:
 
         def make() -> NDArray[np.float64]:
             cs = self.cspace
-            ii, jj = np.nonzero(cs.occupied)
-            return readonly(np.stack([cs.alphas[ii], cs.betas[jj]], axis=-1))
+            with allocating(
+                self._geometry_words("its obstacle points"), _POINT_BYTES * self._point_count
+            ):
+                ii, jj = np.nonzero(cs.occupied)
+                return readonly(np.stack([cs.alphas[ii], cs.betas[jj]], axis=-1))
 
         return self._shared("points", make)
 
@@ -199,7 +339,14 @@ class PotentialField:
     def _tree(self) -> cKDTree | None:
         """The KD-tree of the obstacle points, built when an exact query first needs it."""
         pts = self.obstacle_points
-        return self._shared("tree", lambda: cKDTree(pts) if len(pts) else None)
+
+        def make() -> cKDTree | None:
+            if not len(pts):
+                return None
+            with allocating(self._geometry_words("its KD-tree"), _TREE_BYTES * len(pts)):
+                return cKDTree(pts)
+
+        return self._shared("tree", make)
 
     # -- exact evaluation at arbitrary configurations ------------------------------------
     def _evaluate(self, q: ArrayLike) -> tuple[NDArray, NDArray]:
@@ -209,12 +356,11 @@ class PotentialField:
         flat = q.reshape(-1, 2)
         m = len(flat)
         if m == 1 and self.aggregate == "max":  # one point, as every step of a descent
-            pot1, fa, fb = self._evaluate_one_max(float(flat[0, 0]), float(flat[0, 1]))
+            pot1, fa, fb = self._evaluate_one(float(flat[0, 0]), float(flat[0, 1]))
             return np.full(shape, pot1), np.array([fa, fb]).reshape(shape + (2,))
-        d_goal = flat - self.goal
-        pot = 0.5 * self.zeta * (d_goal[:, 0] * d_goal[:, 0] + d_goal[:, 1] * d_goal[:, 1])
-        force = -self.zeta * d_goal
-        if self.eta > 0 and m and self.cspace.occupied.any():
+        pot, fa, fb = _attraction(self.zeta, flat[:, 0] - self.goal[0], flat[:, 1] - self.goal[1])
+        force = np.stack([fa, fb], axis=-1)
+        if self.eta > 0 and m and self._any_occupied:
             if self.aggregate == "max":
                 rep_pot, rep_force, on_point = self._repulsion_max(flat)
             else:
@@ -225,55 +371,44 @@ class PotentialField:
             force[on_point] = 0.0
         return pot.reshape(shape), force.reshape(shape + (2,))
 
-    def _evaluate_one_max(self, a: float, b: float) -> tuple[float, float, float]:
-        """:meth:`_evaluate` for one configuration with ``"max"``, in Python floats: the same
-        operations in the same order (so the same bits), without the arrays' overhead."""
-        zeta = self.zeta
-        da, db = a - float(self.goal[0]), b - float(self.goal[1])
-        pot = 0.5 * zeta * (da * da + db * db)
-        fa, fb = -zeta * da, -zeta * db
+    def _evaluate_one(self, a: float, b: float) -> tuple[float, float, float]:
+        """:meth:`_evaluate` of one configuration with ``"max"``: the same rules (attraction,
+        reach, the term of the nearest point) on floats, so the same bits; the nearest point
+        from the candidates of the configuration's cell rather than the KD-tree."""
+        pot, fa, fb = _attraction(self.zeta, a - float(self.goal[0]), b - float(self.goal[1]))
         if not (self.eta > 0 and self._any_occupied):
             return pot, fa, fb
-        # the pre-filter of _maybe_near
-        cs = self.cspace
-        n = cs.n
-        i = min(max(round(a / cs.step), 0), n - 1)
-        j = min(max(round(b / cs.step), 0), n - 1)
-        sa, sb = a - float(cs.alphas[i]), b - float(cs.betas[j])
-        off = math.sqrt(sa * sa + sb * sb)
-        near = float(self._nearest_distance_grid()[i, j])
-        if not near - off < self.rho0 * (1 + 1e-9) + 1e-12:
-            return pot, fa, fb
-        if off <= cs.step * _HALF_DIAGONAL:  # q lies in cell (i, j): its own few candidates
-            best = math.inf
-            for pa, pb in self._candidates(i, j, near):
-                e0, e1 = a - pa, b - pb
-                e = e0 * e0 + e1 * e1
-                if e < best:
-                    best, d0, d1 = e, e0, e1
-        else:  # off the grid: the tree
-            tree = self._tree
-            assert tree is not None  # there are obstacle points (checked above)
-            dist, k = tree.query((a, b), k=1, distance_upper_bound=self.rho0)
-            if not math.isfinite(dist):
-                return pot, fa, fb
-            point = self.obstacle_points[k]
-            d0, d1 = a - float(point[0]), b - float(point[1])
-        # the terms of _terms, one offset
-        rho = math.sqrt(d0 * d0 + d1 * d1)
-        if rho == 0:
-            return math.inf, 0.0, 0.0
-        if rho < self.rho0:
-            gap = 1.0 / rho - 1.0 / self.rho0
-            coef = self.eta * gap / (rho * rho * rho)
-            return pot + 0.5 * self.eta * gap * gap, fa + coef * d0, fb + coef * d1
-        return pot, fa, fb
+        i, j, off, reach = self._reach(_FLOATS, a, b)
+        rep_pot, r0, r1 = 0.0, 0.0, 0.0
+        if reach:
+            cs = self.cspace
+            if off <= cs.step * _HALF_DIAGONAL:  # q lies in cell (i, j): its own candidates
+                best = math.inf
+                for pa, pb in self._candidates(i, j):
+                    e0, e1 = a - pa, b - pb
+                    e = e0 * e0 + e1 * e1
+                    if e < best:
+                        best, d0, d1 = e, e0, e1
+                found = True
+            else:  # off the grid: the tree
+                tree = self._tree
+                assert tree is not None  # there are obstacle points (checked above)
+                dist, k = tree.query((a, b), k=1, distance_upper_bound=self.rho0)
+                found = math.isfinite(dist)
+                if found:
+                    point = self.obstacle_points[k]
+                    d0, d1 = a - float(point[0]), b - float(point[1])
+            if found:
+                rep_pot, r0, r1, on_point = _terms(_FLOATS, d0, d1, self.rho0, self.eta)
+                if on_point:
+                    return math.inf, 0.0, 0.0
+        return pot + rep_pot, fa + r0, fb + r1
 
-    def _candidates(self, i: int, j: int, near: float) -> list[tuple[float, float]]:
+    def _candidates(self, i: int, j: int) -> list[tuple[float, float]]:
         """The obstacle points that can be nearest to a configuration in cell ``(i, j)``
         (within half a diagonal of its sample ``c``), as float pairs; cached per cell.
 
-        ``near`` is the distance from ``c`` to its nearest obstacle point. For ``q`` within
+        With ``near`` the distance from ``c`` to its nearest obstacle point and ``q`` within
         ``r`` of ``c``, the nearest point ``p`` to ``q`` has ``|p - q| <= near + r``, so
         ``|p - c| <= near + 2r``: every point within that of ``c`` is a candidate."""
         cells = self._shared("candidates", dict)
@@ -284,6 +419,7 @@ class PotentialField:
             cs = self.cspace
             tree = self._tree
             assert tree is not None  # there are obstacle points (checked by the caller)
+            near = float(self._nearest_distance_grid()[i, j])
             reach = (near + 2 * cs.step * _HALF_DIAGONAL) * (1 + 1e-9) + 1e-12
             ks = tree.query_ball_point((float(cs.alphas[i]), float(cs.betas[j])), reach)
             found = [tuple(p) for p in self.obstacle_points[sorted(ks)].tolist()]
@@ -294,33 +430,31 @@ class PotentialField:
     def _any_occupied(self) -> bool:
         return self._shared("any", lambda: bool(self.cspace.occupied.any()))
 
-    def _terms(self, d: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-        """Repulsive potential, force and on-point flags of obstacle points at ``d = q - q_k``."""
-        return _terms(d, self.rho0, self.eta)
-
     def _nearest_distance_grid(self) -> NDArray[np.float64]:
         """Distance from every sample to its nearest obstacle sample (cached)."""
         cs = self.cspace
-        return self._shared(
-            "dist", lambda: readonly(ndimage.distance_transform_edt(~cs.occupied, sampling=cs.step))
-        )
+
+        def make() -> NDArray[np.float64]:
+            with allocating(self._geometry_words("its distance grid"), _EDT_BYTES * cs.n**2):
+                return readonly(ndimage.distance_transform_edt(~cs.occupied, sampling=cs.step))
+
+        return self._shared("dist", make)
+
+    def _reach(self, xp: Any, a: Any, b: Any) -> tuple[Any, Any, Any, Any]:
+        """The nearest grid sample ``(i, j)`` of ``(a, b)`` (clipped to the grid: the plane is
+        not wrapped), the distance ``off`` to it, and whether an obstacle point may lie within
+        ``rho0`` (:func:`_within_reach`, exact: rows where it is false are out of reach)."""
+        cs = self.cspace
+        i = xp.clipped_index(a / cs.step, cs.n)
+        j = xp.clipped_index(b / cs.step, cs.n)
+        da = a - cs.alphas[i]
+        db = b - cs.betas[j]
+        off = xp.sqrt(da * da + db * db)
+        return i, j, off, _within_reach(self._nearest_distance_grid()[i, j], off, self.rho0)
 
     def _maybe_near(self, flat: NDArray) -> NDArray[np.intp]:
-        """Indices of the rows of ``flat`` that may have an obstacle point within ``rho0``.
-
-        An exact pre-filter: with ``s`` the nearest grid sample (clipped to the grid, the
-        plane is not wrapped) and ``D[s]`` its distance to the nearest obstacle point, the
-        triangle inequality gives ``rho(q) >= D[s] - |q - s|``; rows where that bound is
-        at least ``rho0`` (with a margin for round-off) are certainly out of reach.
-        """
-        cs = self.cspace
-        n = cs.n
-        i = np.clip(np.rint(flat[:, 0] / cs.step), 0, n - 1).astype(np.intp)
-        j = np.clip(np.rint(flat[:, 1] / cs.step), 0, n - 1).astype(np.intp)
-        da = flat[:, 0] - cs.alphas[i]
-        db = flat[:, 1] - cs.betas[j]
-        bound = self._nearest_distance_grid()[i, j] - np.sqrt(da * da + db * db)
-        return np.flatnonzero(bound < self.rho0 * (1 + 1e-9) + 1e-12)
+        """Indices of the rows of ``flat`` that may have an obstacle point within ``rho0``."""
+        return np.flatnonzero(self._reach(_ARRAYS, flat[:, 0], flat[:, 1])[3])
 
     def _repulsion_max(self, flat: NDArray) -> tuple[NDArray, NDArray, NDArray]:
         pot = np.zeros(len(flat))
@@ -335,9 +469,11 @@ class PotentialField:
         found = np.isfinite(dist)
         if np.any(found):
             rows = near[found]
-            p, f, on = self._terms(flat[rows] - self.obstacle_points[idx[found]])
+            d = flat[rows] - self.obstacle_points[idx[found]]
+            p, f0, f1, on = _terms(_ARRAYS, d[:, 0], d[:, 1], self.rho0, self.eta)
             pot[rows] = p
-            force[rows] = f
+            force[rows, 0] = f0
+            force[rows, 1] = f1
             on_point[rows] = on
         return pot, force, on_point
 
@@ -357,12 +493,13 @@ class PotentialField:
         if total:
             idx = np.fromiter(itertools.chain.from_iterable(lists), dtype=np.intp, count=total)
             owner = np.repeat(near, counts)
-            p, f, on = self._terms(flat[owner] - self.obstacle_points[idx])
+            d = flat[owner] - self.obstacle_points[idx]
+            p, f0, f1, on = _terms(_ARRAYS, d[:, 0], d[:, 1], self.rho0, self.eta)
             pot = np.bincount(owner, weights=p, minlength=m)
             force = np.stack(
                 [
-                    np.bincount(owner, weights=f[:, 0], minlength=m),
-                    np.bincount(owner, weights=f[:, 1], minlength=m),
+                    np.bincount(owner, weights=f0, minlength=m),
+                    np.bincount(owner, weights=f1, minlength=m),
                 ],
                 axis=-1,
             )
@@ -477,13 +614,14 @@ class PotentialField:
                 need, arrays = 9 * 8 * size * size + 10 * 8 * n * n, f"FFTs of {size} x {size}"
             else:
                 need, arrays = 14 * 8 * n * n, "about 14 float arrays"
-            check_memory(
+            with allocating(
                 f"PotentialField.grid() on a {n} x {n} C-space ({arrays} and {n} x {n} cells)",
                 need,
                 budget_mib=budget_mib,
-            )
-            pot, force = self._compute_grid()
-            self._cache["grid"] = (readonly(pot), readonly(force))
+            ):
+                pot, force = self._compute_grid()
+                self._cache["grid"] = (readonly(pot), readonly(force))
+            trim_caches()  # a cached field's grid counts against the cache budget
         return self._cache["grid"]
 
     def _kernel_radius(self) -> int:
@@ -495,11 +633,11 @@ class PotentialField:
         cs = self.cspace
         occ = cs.occupied
         n = cs.n
-        da = cs.alphas[:, None] - self.goal[0]
-        db = cs.betas[None, :] - self.goal[1]
-        pot = 0.5 * self.zeta * (da * da + db * db)
-        fa = np.broadcast_to(-self.zeta * da, (n, n))
-        fb = np.broadcast_to(-self.zeta * db, (n, n))
+        pot, fa, fb = _attraction(
+            self.zeta, cs.alphas[:, None] - self.goal[0], cs.betas[None, :] - self.goal[1]
+        )
+        fa = np.broadcast_to(fa, (n, n))
+        fb = np.broadcast_to(fb, (n, n))
         if self.eta > 0 and occ.any():
             if self.aggregate == "max":
                 rep_pot, rep_fa, rep_fb = self._grid_max()
@@ -584,22 +722,6 @@ def _fft_size(n: int, r: int) -> int:
     return int(sfft.next_fast_len(n + r, real=True))
 
 
-def _terms(d: NDArray, rho0: float, eta: float) -> tuple[NDArray, NDArray, NDArray]:
-    """Repulsive potential and force of obstacle points at offsets ``d = q - q_k``, ``(K, 2)``.
-
-    Returns ``(potential, force, on_point)``; terms with ``rho >= rho0`` or ``rho == 0`` are
-    zero (the latter flagged in ``on_point``).
-    """
-    rho = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
-    on_point = rho == 0
-    near = (rho < rho0) & ~on_point
-    safe = np.where(near, rho, 1.0)
-    gap = np.where(near, 1.0 / safe - 1.0 / rho0, 0.0)
-    pot = 0.5 * eta * gap * gap
-    coef = eta * gap / (safe * safe * safe)
-    return pot, coef[:, None] * d, on_point
-
-
 def _offset_tables(
     step: float, rho0: float, eta: float, r: int
 ) -> tuple[NDArray, NDArray, NDArray]:
@@ -607,12 +729,12 @@ def _offset_tables(
     ``|k|, |l| <= r``, as ``(2r + 1, 2r + 1)`` tables (0 beyond ``rho0`` and at 0)."""
     k = np.arange(-r, r + 1) * step
     offsets = np.stack(np.meshgrid(k, k, indexing="ij"), axis=-1).reshape(-1, 2)
-    kp, kf, _ = _terms(offsets, rho0, eta)
+    kp, kf0, kf1, _ = _terms(_ARRAYS, offsets[:, 0], offsets[:, 1], rho0, eta)
     shape = (2 * r + 1, 2 * r + 1)
-    return kp.reshape(shape), kf[:, 0].reshape(shape), kf[:, 1].reshape(shape)
+    return kp.reshape(shape), kf0.reshape(shape), kf1.reshape(shape)
 
 
-@lru_cache(maxsize=4)
+@byte_cached(array_parts, maxsize=4)
 def _kernel_spectra(n: int, rho0: float, r: int, size: int) -> NDArray:
     """Spectra of the three ``"sum"`` kernels for ``eta = 1``, origin at index 0, on a
     ``size x size`` grid in ``rfft2`` layout: one real ``(3, size, size // 2 + 1)`` array.
@@ -622,8 +744,9 @@ def _kernel_spectra(n: int, rho0: float, r: int, size: int) -> NDArray:
     Each is a sum over the offsets ``0..r`` of one quadrant with cosines and sines (the
     other quadrants by symmetry), two small matrix products instead of an FFT.
 
-    Cached (a few entries: each is about ``24 size**2`` bytes), since an explorer rebuilds
-    fields with other gains or goals on the same grid.
+    Cached (at most four entries, each about ``24 size**2`` bytes, within the cache budget
+    of :mod:`course_lib._budget`), since an explorer rebuilds fields with other gains or
+    goals on the same grid.
     """
     kp, kfa, kfb = (t[r:, r:] for t in _offset_tables(TWO_PI / n, rho0, 1.0, r))
     cos0, sin0, cos1, sin1 = _dft_terms(size, r)
@@ -632,7 +755,7 @@ def _kernel_spectra(n: int, rho0: float, r: int, size: int) -> NDArray:
     return out
 
 
-@lru_cache(maxsize=4)
+@byte_cached(array_parts, maxsize=4)
 def _count_spectrum(n: int, rho0: float, r: int, size: int) -> NDArray:
     """Spectrum (real, as :func:`_kernel_spectra`) of the indicator of the offsets within
     rho0: convolved with the occupancy, it counts the obstacle points within rho0."""
@@ -643,7 +766,7 @@ def _count_spectrum(n: int, rho0: float, r: int, size: int) -> NDArray:
     return out
 
 
-@lru_cache(maxsize=4)
+@byte_cached(array_parts, maxsize=4)
 def _dft_terms(size: int, r: int) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """``cos`` and ``sin`` of the DFT angles ``2 pi k h / size`` for offsets ``h = 0..r``:
     all ``size`` frequencies (rows 0) and the ``size // 2 + 1`` of the real transform

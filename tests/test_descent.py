@@ -402,7 +402,8 @@ def test_a_plan_result_is_a_validated_value() -> None:
 @settings(max_examples=60, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1), cells=st.floats(0.05, 4.0))
 def test_swept_cells_against_dense_sampling(seed: int, cells: float) -> None:
-    from course_lib.descent import _step_crosses, _swept_hits
+    from course_lib.descent import _step, _swept_hits
+    from course_lib.potential import _ARRAYS
 
     rng = np.random.default_rng(seed)
     cs = CSpace.from_occupancy(rng.random((12, 12)) < 0.3)
@@ -410,14 +411,17 @@ def test_swept_cells_against_dense_sampling(seed: int, cells: float) -> None:
     p = rng.uniform(-2 * np.pi, 4 * np.pi, size=(200, 2))  # across the wrap, too
     p = p[cs.is_free(p)][:40]  # a descent step starts from a free configuration
     angle = rng.uniform(0, 2 * np.pi, size=len(p))
-    q = p + cells * h * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    u = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    q = p + cells * h * u
     end = ~cs.is_free(q)
     crossed, inside = _swept_hits(cs, p, q)
-    quick, quick_inside = _step_crosses(cs, p, q)
-    # the shortcut skips only what the descent decides anyway: the end cell
-    np.testing.assert_array_equal(quick | end, crossed | end)
+    # the descent's step (a unit force, so the same q) tests only the steps that can cross
+    # another cell than their ends' in full: it must decide exactly what the full test does
+    na, nb, hit = _step(_ARRAYS, cs, p[:, 0], p[:, 1], u[:, 0], u[:, 1], np.ones(len(p)), cells * h)
+    np.testing.assert_array_equal(np.stack([na, nb], axis=-1)[~hit], q[~hit])
+    np.testing.assert_array_equal(hit, crossed | end)
     jumped = crossed & ~end
-    np.testing.assert_array_equal(quick_inside[jumped], inside[jumped])
+    np.testing.assert_array_equal(np.stack([na, nb], axis=-1)[jumped], inside[jumped])
     s = np.linspace(0, 1, 4001)[None, :, None]
     dense = ~cs.is_free(p[:, None, :] + s * (q - p)[:, None, :])
     assert np.all(crossed[dense.any(axis=1)]), "an occupied cell on the step was missed"
@@ -432,70 +436,80 @@ def test_swept_cells_against_dense_sampling(seed: int, cells: float) -> None:
             assert same or t < s[0, np.argmax(dense[k]), 0]  # or a clip too thin to sample
 
 
-# ------------------------------------------------ one descent in floats, against the batch
-def _batch_trail(field: PotentialField, start, opts):
-    """The batch loop's own record of a descent: the start twice (so not the one-start
-    path), the first row's trail, status, iterations and end."""
-    from course_lib.descent import _descend
+# ------------------------------------------------ the stop rules, against an oracle loop
+def oracle_descent(field: PotentialField, start, step, max_iters, window):
+    """The module docstring's rules as the obvious loop: the public force, the collision by
+    sampling each step densely, the reach and progress rules as written there."""
+    cs, goal = field.cspace, field.goal
+    tol = step
+    path = [np.asarray(start, dtype=float)]
+    if np.hypot(*(path[0] - goal)) <= tol:
+        return "reached", np.array(path), 0
+    for t in range(1, max_iters + 1):
+        q = path[-1]
+        f = field.force(q)
+        norm = math.sqrt(f[0] * f[0] + f[1] * f[1])
+        if not (norm > 0 and math.isfinite(norm)):
+            return "local_minimum", np.array(path), t - 1
+        new = q + (step / norm) * f
+        along = q + np.linspace(0, 1, 2001)[:, None] * (new - q)
+        inside = ~np.atleast_1d(cs.is_free(along))
+        if inside.any() or not cs.is_free(new):  # the end when it is inside, else the first
+            path.append(new if not cs.is_free(new) else along[np.argmax(inside)])
+            return "collision", np.array(path), t
+        path.append(new)
+        if np.hypot(*(new - goal)) <= tol:
+            return "reached", np.array(path), t
+        if (
+            t >= window
+            and np.hypot(*(new - path[t - window])) < DEFAULT_MIN_PROGRESS * window * step
+        ):
+            return "local_minimum", np.array(path), t
+    return "max_iterations", np.array(path), max_iters
 
-    starts = np.array([start, start], dtype=float)
-    status, final, iterations, trail = _descend(field, starts, opts, record=True)
-    return str(status[0]), final[0], int(iterations[0]), trail
+
+def _against_the_oracle(field: PotentialField, start, step, max_iters, window) -> str:
+    r = gradient_descent(field, start, step, max_iters, window=window)
+    status, path, iterations = oracle_descent(field, start, step, max_iters, window)
+    assert (r.status, r.iterations) == (status, iterations)
+    if status == "collision":  # the oracle's sample is only near the first point inside
+        np.testing.assert_allclose(r.path[:-1], path[:-1], rtol=0, atol=1e-12)
+        cs = field.cspace  # the first occupied cell along the step, as the oracle's sample
+        assert [int(k) for k in cs.cell_of(r.path[-1])] == [int(k) for k in cs.cell_of(path[-1])]
+    else:
+        np.testing.assert_allclose(r.path, path, rtol=0, atol=1e-12)
+    # the many-starts loop ends each start where this one does, to the bit
+    many, final = descent_outcomes(field, [start, start], step, max_iters, window=window)
+    assert many.tolist() == [r.status] * 2
+    np.testing.assert_array_equal(final, [r.path[-1]] * 2)
+    return r.status
 
 
-def _one(field: PotentialField, start, opts):
-    from course_lib.descent import _descend
-
-    status, final, iterations, trail = _descend(field, np.array([start], float), opts, True)
-    return str(status[0]), final[0], int(iterations[0]), trail
-
-
-def _assert_same(field, start, opts) -> str:
-    got, want = _one(field, start, opts), _batch_trail(field, start, opts)
-    assert got[0] == want[0] and got[2] == want[2]
-    np.testing.assert_array_equal(got[1], want[1])  # to the bit
-    np.testing.assert_array_equal(got[3], want[3])
-    return got[0]
-
-
-@settings(max_examples=80, deadline=None)
-@given(
-    seed=st.integers(0, 2**31 - 1),
-    cells=st.sampled_from([0.3, 0.9, 1.4, 2.5, 4.0]),
-    window=st.sampled_from([1, 5, DEFAULT_WINDOW, 10**6]),
-    max_iters=st.sampled_from([0, 7, 600]),
-)
-def test_one_descent_in_floats_is_the_batch_loop_to_the_bit(seed, cells, window, max_iters):
+@pytest.mark.parametrize("seed", range(24))
+def test_the_stop_rules_are_those_of_the_oracle(seed: int) -> None:
     # steps up to 4 cells long take the swept-cells test; 'sum' and 'max' both appear
-    from course_lib.descent import DescentOptions
-
+    rng = np.random.default_rng(seed)
     field, start, _ = random_setup(seed)
-    opts = DescentOptions(cells * field.cspace.step, max_iters=max_iters, window=window)
-    _assert_same(field, start, opts)
+    step = float(rng.choice([0.3, 0.9, 1.4, 2.5, 4.0])) * field.cspace.step
+    window = int(rng.choice([1, 5, DEFAULT_WINDOW, 10**6]))
+    _against_the_oracle(field, start, step, int(rng.choice([0, 7, 300])), window)
 
 
-def test_one_descent_in_floats_meets_every_status_and_the_course_set_ups():
+def test_the_oracle_meets_every_status_and_the_course_set_ups():
     from course_lib import scenarios
-    from course_lib.descent import DescentOptions
 
     seen = set()
     for s in (scenarios.DEFAULT, scenarios.LOCAL_MINIMUM):
         cs = s.cspace()
         for sc in (s, s.with_(aggregate="sum"), s.with_(eta=0.0)):
-            field = sc.field(cs)
-            opts = DescentOptions(sc.step, max_iters=400)
-            seen.add(_assert_same(field, sc.start_q(), opts))
+            seen.add(_against_the_oracle(sc.field(cs), sc.start_q(), sc.step, 400, DEFAULT_WINDOW))
     # a start within tol, a zero force, and too few steps
     cs = wall_grid()
     field = PotentialField(cs, goal=(5.5, 3.1), zeta=1.0, eta=0.05, rho0=0.6)
-    for start, opts in (
-        ((5.5, 3.12), DescentOptions(0.05)),
-        ((0.3, 6.0), DescentOptions(0.05, max_iters=80)),
-        ((2.0, 3.1), DescentOptions(0.05)),
-    ):
-        seen.add(_assert_same(field, start, opts))
+    for start, max_iters in (((5.5, 3.12), 10_000), ((0.3, 6.0), 80), ((2.0, 3.1), 10_000)):
+        seen.add(_against_the_oracle(field, start, 0.05, max_iters, DEFAULT_WINDOW))
     flat = PotentialField(
         CSpace.from_occupancy(np.zeros((8, 8), bool)), (1.0, 1.0), zeta=0.0, eta=0.0, rho0=1.0
     )
-    seen.add(_assert_same(flat, (3.0, 3.0), DescentOptions(0.1)))
+    seen.add(_against_the_oracle(flat, (3.0, 3.0), 0.1, 10_000, DEFAULT_WINDOW))
     assert seen == set(STATUSES)

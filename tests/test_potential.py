@@ -321,8 +321,8 @@ def test_kernel_spectra_are_the_ffts_of_the_kernels(n: int, rho0: float) -> None
 
 @pytest.mark.parametrize("seed", range(6))
 def test_one_configuration_gives_the_same_bits_as_a_batch(seed: int) -> None:
-    # "max" has a path of its own for one configuration (each step of a descent): it must
-    # agree to the bit with the arrays' path, which a batch of two or more takes
+    # one configuration with "max" (each step of a descent) applies the same rules to floats
+    # (course_lib.potential._FLOATS): its answer is its row of a batch's, to the bit
     rng = np.random.default_rng(seed)
     field = random_field(seed, "max")
     pts = field.obstacle_points
