@@ -505,12 +505,21 @@ def _publish(tmp: Path, out: Path, rels: list[Path]) -> None:
     fails, the ones made so far are undone and ``out`` is left as it was.
     """
     if not os.path.lexists(out):
-        out.parent.mkdir(parents=True, exist_ok=True)
-        (tmp / _TMP_MARK).unlink()
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private; OUT gets a folder's usual mode
-        os.replace(tmp, out)
+        missing = [p for p in out.parents if not os.path.lexists(p)]
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            (tmp / _TMP_MARK).unlink()
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private; OUT gets the usual mode
+            os.replace(tmp, out)
+        except OSError:
+            for folder in missing:  # innermost first: the folders made for OUT go too
+                try:
+                    folder.rmdir()
+                except OSError:
+                    pass
+            raise
         return
     replaced = Path(".replaced")  # no notebook's path starts with a dot
     done: list[tuple[Path, Path | None]] = []
@@ -664,6 +673,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         released.append((rel, student, stats))
 
     rels = [rel for rel, _, _ in released]
+    by_case: dict[str, list[str]] = {}
+    for rel in rels:
+        by_case.setdefault(rel.as_posix().casefold(), []).append(rel.as_posix())
+    clashes = [" and ".join(names) for names in by_case.values() if len(names) > 1]
+    if clashes:
+        listed = "\n  ".join(clashes)
+        return _error(
+            f"{len(clashes)} set(s) of notebooks differ only in upper and lower case; on a "
+            "case-insensitive file system (macOS, Windows) each set would be one file, and "
+            f"all but one notebook lost. Nothing was written. Rename them:\n  {listed}"
+        )
     targets = [out / rel for rel in rels]
     sources = {_file_key(path) for path, _ in found}
     into_source = [

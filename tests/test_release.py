@@ -1101,3 +1101,28 @@ def test_out_that_is_a_link_gets_the_notebooks_in_the_folder_it_leads_to(course,
         "student/part2/02_fixture.ipynb",
     }
     assert leftovers(tmp_path) == []
+
+
+def test_notebooks_that_differ_only_in_case_are_refused(course, tmp_path, capsys):
+    if (course / "PART2").exists():
+        pytest.skip("this file system ignores case: the two notebooks cannot both exist")
+    write(fixture_notebook(), course / "Part2" / "02_fixture.ipynb")  # and part2/02_fixture
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "Part2/02_fixture.ipynb and part2/02_fixture.ipynb" in err
+    assert "case-insensitive" in err and "Nothing was written" in err
+    assert not out.exists() and leftovers(tmp_path) == []
+
+
+def test_the_folders_made_for_a_new_out_go_when_its_rename_fails(
+    course, tmp_path, monkeypatch, capsys
+):
+    def failing(src, dst, *args, **kwargs):
+        raise OSError(18, "Invalid cross-device link", str(dst))
+
+    monkeypatch.setattr(os, "replace", failing)
+    before = snapshot(tmp_path)
+    assert main([str(course), str(tmp_path / "term" / "week1" / "student")]) == 1
+    assert "Invalid cross-device link" in capsys.readouterr().err
+    assert snapshot(tmp_path) == before  # no term/, no term/week1/, no temporary folder
