@@ -19,6 +19,8 @@ __all__ = [
     "MIB",
     "CONTACT_RTOL",
     "MAX_COORDINATE",
+    "MAX_DENSE_CHECKS",
+    "MAX_GRID_NDIM",
 ]
 
 #: One full turn of a joint, radians.
@@ -49,3 +51,12 @@ CONTACT_RTOL: float = 1e-12
 #: The largest coordinate, length or radius (workspace units) the geometry accepts: squares
 #: of larger values lose every digit of a unit-sized distance, and overflow past 1e154.
 MAX_COORDINATE: float = 1e9
+
+#: The most configurations one dense segment check (``first_collision``, ``segments_clear``)
+#: agrees to test. Memory is bounded by testing in blocks, but a tiny ``max_step_deg`` would
+#: otherwise run for hours; such a request is refused, never cut short.
+MAX_DENSE_CHECKS: int = 50_000_000
+
+#: The most axes a grid planner's grid may have: its ``3**ndim - 1`` Moore steps are listed
+#: one by one (59,048 at 10 axes; 25 axes would be 8.5e11 and never finish).
+MAX_GRID_NDIM: int = 10

@@ -5,20 +5,25 @@ type but outside what is allowed raises ``ValueError``, and every message names 
 and says what it must be. Each helper returns the value in its canonical form (a float, an
 int, a bool, a fresh float array), so callers use what it returns.
 
-The memory budget (:func:`check_memory`, :class:`MemoryBudgetError`, :func:`set_memory_budget`,
-:func:`memory_budget`) is a setting, not validation: it lives in :mod:`course_lib._budget`,
-and these names are importable from here as well.
+The memory guard :func:`check_memory` refuses a grid-sized computation before it allocates,
+with a :class:`MemoryBudgetError` (a ``ValueError``) that says how much it would need. The
+budget is :data:`~course_lib._constants.DEFAULT_MEMORY_BUDGET_MIB` (512 MiB, which fits a
+2 GB Binder kernel) unless changed with :func:`set_memory_budget` or passed as
+``budget_mib=`` to one call.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import operator
 from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from ._constants import DEFAULT_MEMORY_BUDGET_MIB, MAX_DENSE_CHECKS, MIB
 
 __all__ = [
     "number",
@@ -36,6 +41,9 @@ __all__ = [
     "set_memory_budget",
     "memory_budget",
     "readonly",
+    "function",
+    "cell",
+    "step_counts",
 ]
 
 
@@ -265,6 +273,12 @@ def _float_array(name: str, value: Any, rule: str) -> NDArray[np.float64]:
         raise TypeError(f"{name} must be {rule}, got {_show(value)}") from None
 
 
+def _no_bool_items(name: str, value: Any, rule: str) -> None:
+    """``TypeError`` when a short sequence holds a bool (``np.array((True, 0))`` is ints)."""
+    if isinstance(value, (list, tuple)) and any(map(_is_bool, value)):
+        raise TypeError(f"{name} must be {rule}, not bools, got {_show(value)}")
+
+
 def _finite(name: str, arr: NDArray, rule: str, value: Any) -> None:
     if not np.all(np.isfinite(arr)):
         k = int(np.flatnonzero(~np.isfinite(arr).reshape(-1))[0])
@@ -305,6 +319,7 @@ def pair(
     ...
     ValueError: base must be a pair of finite numbers (x, y); it holds nan (NaN or an inf...
     """
+    _no_bool_items(name, value, what)
     arr = _float_array(name, value, what)
     if arr.shape != (2,):
         raise ValueError(f"{name} must be {what}, got shape {arr.shape} from {_show(value)}")
@@ -336,11 +351,14 @@ def configuration(name: str, value: Any) -> NDArray[np.float64]:
     ValueError: q must be a finite configuration (alpha, beta) in radians, shape (2,); it ...
     """
     rule = "a finite configuration (alpha, beta) in radians, shape (2,)"
+    _no_bool_items(name, value, rule)
     return _shaped(name, value, rule, lambda shape: shape == (2,))
 
 
-def configurations(name: str, value: Any) -> NDArray[np.float64]:
-    """``value`` as a fresh finite float array of shape ``(..., 2)`` (any leading shape).
+def configurations(name: str, value: Any, *, joints: int = 2) -> NDArray[np.float64]:
+    """``value`` as a fresh finite float array of shape ``(..., joints)`` (any leading shape).
+
+    ``joints=3`` takes the three-link arm's configurations ``(q1, q2, q3)``.
 
     Examples
     --------
@@ -350,9 +368,18 @@ def configurations(name: str, value: Any) -> NDArray[np.float64]:
     Traceback (most recent call last):
     ...
     ValueError: q must be finite configurations (alpha, beta) in radians, shape (..., 2), got ...
+    >>> configurations("q", [float("nan"), 0, 0], joints=3)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: q must be finite configurations (q1, q2, q3) in radians, shape (..., 3); it ...
     """
-    rule = "finite configurations (alpha, beta) in radians, shape (..., 2)"
-    return _shaped(name, value, rule, lambda shape: shape[-1:] == (2,))
+    names = (
+        "(alpha, beta)"
+        if joints == 2
+        else "(" + ", ".join(f"q{k + 1}" for k in range(joints)) + ")"
+    )
+    rule = f"finite configurations {names} in radians, shape (..., {joints})"
+    return _shaped(name, value, rule, lambda shape: shape[-1:] == (joints,))
 
 
 def path(name: str, value: Any, *, joints: int | None = 2) -> NDArray[np.float64]:
@@ -409,6 +436,211 @@ def readonly(array: Any) -> NDArray[Any]:
     return out.reshape(arr.shape)
 
 
-# -- the memory budget: a setting, in course_lib._budget; its names stay importable here ---------
+def function(name: str, value: Any, what: str = "a function") -> Callable[..., Any]:
+    """``value`` if it can be called, else a ``TypeError`` naming ``name``.
 
-from ._budget import MemoryBudgetError, check_memory, memory_budget, set_memory_budget  # noqa: E402
+    Examples
+    --------
+    >>> function("test", len) is len
+    True
+    >>> function("test", None, "a collision test q -> bools")
+    Traceback (most recent call last):
+    ...
+    TypeError: test must be a collision test q -> bools, got NoneType None
+    """
+    if not callable(value):
+        raise TypeError(f"{name} must be {what}, got {_type_name(value)} {_show(value)}")
+    return value
+
+
+def cell(name: str, value: Any, shape: tuple[int, ...]) -> tuple[int, ...]:
+    """``value`` as a tuple of in-range integer indices into a grid of ``shape``.
+
+    Python and numpy integers (0-d integer arrays too) are indices; a float (even ``0.0``),
+    a bool or a string is a ``TypeError``, never truncated or taken as 0 and 1.
+
+    Examples
+    --------
+    >>> cell("goal", (1, np.int64(2)), (3, 4))
+    (1, 2)
+    >>> cell("goal", (0.9, 0), (3, 4))
+    Traceback (most recent call last):
+    ...
+    TypeError: goal must hold integer cell indices, got (0.9, 0)
+    >>> cell("goal", (3, 0), (3, 4))
+    Traceback (most recent call last):
+    ...
+    ValueError: goal (3, 0) is outside the grid of shape (3, 4)
+    """
+    if isinstance(value, (str, bytes, dict, set)):
+        raise TypeError(f"{name} must be a tuple of {len(shape)} cell indices, got {value!r}")
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise TypeError(
+            f"{name} must be a tuple of {len(shape)} cell indices, got {value!r}"
+        ) from None
+    if len(items) != len(shape):
+        raise ValueError(
+            f"{name} must have {len(shape)} indices for a grid of shape {shape}, got {value!r}"
+        )
+    out = []
+    for k in items:
+        whole = isinstance(k, (int, np.integer)) or (
+            isinstance(k, np.ndarray) and k.ndim == 0 and k.dtype.kind in "iu"
+        )
+        if _is_bool(k) or not whole:
+            raise TypeError(f"{name} must hold integer cell indices, got {value!r}")
+        out.append(operator.index(k))
+    if any(not 0 <= k < s for k, s in zip(out, shape)):
+        raise ValueError(f"{name} {tuple(out)} is outside the grid of shape {shape}")
+    return tuple(out)
+
+
+def step_counts(
+    name: str, spans: NDArray[np.float64], max_step_deg: float, *, limit: int = MAX_DENSE_CHECKS
+) -> NDArray[np.int64]:
+    """Sub-steps of each segment of a dense check; a check past ``limit`` tests is refused.
+
+    The one home of the step-count rule of every dense segment check: a segment whose
+    largest joint change is ``span`` radians is cut into ``ceil(span / step)`` equal
+    sub-steps (at least 1), ``step = radians(max_step_deg)``, and tested at its
+    ``steps + 1`` points. The count is made in floats, so a tiny step can never wrap an
+    integer round to a small count (which passed colliding segments); a request for more
+    than ``limit`` points in all is a ``ValueError`` naming ``name``, never cut short.
+
+    Parameters
+    ----------
+    name : str
+        The step argument's name, said in the message (``"max_step_deg"``).
+    spans : ndarray, shape (E,)
+        Each segment's largest joint change, radians, finite and ``>= 0``.
+    max_step_deg : float
+        The validated step, degrees, ``> 0``.
+    limit : int
+        The most points one check may test.
+
+    Returns
+    -------
+    ndarray of int64, shape (E,)
+
+    Examples
+    --------
+    >>> step_counts("max_step_deg", np.radians([1.0, 0.0, 0.1]), 0.25).tolist()
+    [4, 1, 1]
+    >>> step_counts("max_step_deg", np.radians([90.0]), 1e-20)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: max_step_deg=1e-20 would test 9e+21 configurations (the limit is 50,000,000); ...
+    """
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        counts_f = np.ceil(np.asarray(spans, dtype=float) / np.radians(max_step_deg))
+    counts_f = np.where(np.isnan(counts_f), 0.0, counts_f)  # a zero-length segment
+    total_f = float(np.sum(np.maximum(counts_f, 1.0) + 1.0))
+    if not total_f <= limit:
+        raise ValueError(
+            f"{name}={max_step_deg:g} would test {total_f:,.3g} configurations (the limit is "
+            f"{limit:,}); use a larger {name}"
+        )
+    return np.maximum(counts_f.astype(np.int64), 1)
+
+
+# -- the memory budget ------------------------------------------------------------------------
+
+
+class MemoryBudgetError(ValueError):
+    """A grid-sized computation would need more memory than the budget allows.
+
+    Raised *before* anything large is allocated, so the kernel survives. Use a coarser
+    resolution, or raise the budget with :func:`set_memory_budget` (or ``budget_mib=``).
+    """
+
+
+_budget_mib: float = DEFAULT_MEMORY_BUDGET_MIB
+
+
+def memory_budget() -> float:
+    """The current memory budget of one grid-sized computation, MiB.
+
+    Examples
+    --------
+    >>> memory_budget() > 0
+    True
+    """
+    return _budget_mib
+
+
+def set_memory_budget(mib: float | None) -> float:
+    """Set the memory budget of every grid-sized computation; return the previous one.
+
+    Parameters
+    ----------
+    mib : float or None
+        The new budget in MiB, ``> 0`` (``math.inf`` turns the guard off); ``None`` restores
+        the default, 512 MiB.
+
+    Returns
+    -------
+    float
+        The budget that was in force, so it can be restored.
+
+    Examples
+    --------
+    >>> old = set_memory_budget(1024)
+    >>> memory_budget()
+    1024.0
+    >>> set_memory_budget(old)
+    1024.0
+    """
+    global _budget_mib
+    previous = _budget_mib
+    if mib is None:
+        _budget_mib = DEFAULT_MEMORY_BUDGET_MIB
+    else:
+        _budget_mib = _budget("mib", mib)
+    return previous
+
+
+def _budget(name: str, value: Any) -> float:
+    """A budget in MiB: a number > 0, ``math.inf`` allowed (no guard)."""
+    v = _real(name, value, "a number of MiB > 0")
+    if not v > 0:
+        raise ValueError(f"{name} must be a number of MiB > 0, got {_show(value)}")
+    return v
+
+
+def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -> None:
+    """Refuse, before allocating, a computation that needs more than the memory budget.
+
+    Parameters
+    ----------
+    what : str
+        What would be allocated, with its cells or arrays, e.g. ``"the potential grid (4
+        float arrays of 1440 x 1440 cells)"``; it starts the message.
+    nbytes : float
+        The bytes it needs at its peak (an int, or a float for sizes past any int64).
+    budget_mib : float, optional
+        This call's budget in MiB; default the one :func:`set_memory_budget` set (512).
+
+    Raises
+    ------
+    MemoryBudgetError
+        When ``nbytes`` exceeds the budget; the message gives both in MiB.
+
+    Examples
+    --------
+    >>> check_memory("a 10 x 10 grid", 800)
+    >>> check_memory("the potential grid (4 arrays of 8192 x 8192 cells)", 4 * 8 * 8192**2)
+    ... # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    course_lib._validate.MemoryBudgetError: the potential grid (4 arrays of ... needs 2,048 MiB, ...
+    """
+    budget = _budget_mib if budget_mib is None else _budget("budget_mib", budget_mib)
+    need = _real("nbytes", nbytes, "a number of bytes") / MIB
+    if need > budget:
+        raise MemoryBudgetError(
+            f"{what} needs {need:,.0f} MiB, more than the memory budget of {budget:,.0f} MiB; "
+            "use a coarser resolution, or raise the budget with "
+            "course_lib.set_memory_budget(mib)"
+        )

@@ -158,3 +158,67 @@ def test_set_memory_budget_round_trips_and_validates():
         assert V.memory_budget() == 512.0  # a refused setting changes nothing
     finally:
         V.set_memory_budget(old)
+
+
+# Issue 24: the shared vocabulary for cells, callables, bool-free pairs and dense checks.
+
+
+@pytest.mark.parametrize("value", [(True, 0), [0.0, np.bool_(True)], (False, False)])
+def test_a_pair_of_bools_is_not_a_point(value):
+    with pytest.raises(TypeError, match="base"):  # np.array((True, 0)) is ints: was (1.0, 0.0)
+        V.pair("base", value)
+    with pytest.raises(TypeError, match="start"):
+        V.configuration("start", value)
+
+
+def test_configurations_of_three_joints():
+    assert V.configurations("q", np.zeros((4, 3)), joints=3).shape == (4, 3)
+    with pytest.raises(ValueError, match=r"q must .*\(q1, q2, q3\).*shape \(\.\.\., 3\)"):
+        V.configurations("q", np.zeros((4, 2)), joints=3)
+    with pytest.raises(ValueError, match="q must"):
+        V.configurations("q", [0, np.nan, 0], joints=3)
+
+
+@pytest.mark.parametrize(
+    ("value", "error"),
+    [
+        ((0.9, 0), TypeError),
+        ((True, 0), TypeError),
+        ((np.float64(1), 0), TypeError),
+        (("0", 0), TypeError),
+        ("01", TypeError),
+        (None, TypeError),
+        (7, TypeError),
+        ((0,), ValueError),
+        ((0, 0, 0), ValueError),
+        ((3, 0), ValueError),
+        ((0, -1), ValueError),
+    ],
+)
+def test_cell_refuses_what_is_not_in_range_integers(value, error):
+    with pytest.raises(error, match="goal"):
+        V.cell("goal", value, (3, 4))
+
+
+def test_cell_accepts_every_kind_of_integer():
+    assert V.cell("goal", (np.int32(1), np.array(3)), (3, 4)) == (1, 3)
+    assert V.cell("goal", np.array([2, 0]), (3, 4)) == (2, 0)
+    assert all(type(k) is int for k in V.cell("goal", np.array([2, 0]), (3, 4)))
+
+
+@pytest.mark.parametrize("value", [None, 3, "f", np.zeros(2)])
+def test_function_refuses_what_cannot_be_called(value):
+    with pytest.raises(TypeError, match="test must be"):
+        V.function("test", value)
+
+
+def test_step_counts_are_made_in_floats_and_bounded():
+    spans = np.radians([1.0, 0.0, 0.1, 0.25])
+    assert V.step_counts("max_step_deg", spans, 0.25).tolist() == [4, 1, 1, 1]
+    # int64 would wrap round here (1e22 steps) to a small or negative count
+    for step in (1e-20, 1e-300, 5e-324):
+        with pytest.raises(ValueError, match="max_step_deg=.* would test"):
+            V.step_counts("max_step_deg", np.radians([90.0]), step)
+    with pytest.raises(ValueError, match="the limit is 10"):
+        V.step_counts("max_step_deg", np.radians([10.0]), 1.0, limit=10)  # 11 points
+    assert V.step_counts("max_step_deg", np.radians([9.0]), 1.0, limit=10).tolist() == [9]
