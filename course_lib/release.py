@@ -27,8 +27,10 @@ solutions). A solution or hidden-test region in a cell that nbgrader's metadata 
 as a solution or grade cell, markers that do not pair up, or an nbgrader flag (``solution``,
 ``grade``, ``locked``, ``task``) that is not a JSON boolean (nbgrader's schema refuses it
 too; the string ``"false"`` is not read as true or false but refused) stop the run with an
-error that names the notebook and the cell, as does a missing ``SOURCE_DIR`` or one with no
-notebooks.
+error that names the notebook and the cell, as does a missing or empty ``SOURCE_DIR``, one
+with no notebooks or with a folder that cannot be listed, and two notebooks whose paths differ
+only in case (one file on macOS and Windows). The images attached to a Markdown solution go
+with the solution; those the rest of the cell still shows stay.
 
 Nothing is lost and nothing is half-written, and nothing is written outside ``OUT_DIR``:
 
