@@ -44,11 +44,37 @@ def _coordinate(name: str, value: object, *, low: float | None = None) -> float:
     return number(name, value, low=-MAX_COORDINATE if low is None else low, high=MAX_COORDINATE)
 
 
+def _points(name: str, value: ArrayLike, what: str = "points") -> NDArray[np.float64]:
+    """``value`` as a float array of finite points ``(..., 2)``; errors name ``name``.
+
+    Float input is used as it is (no copy: this is the hot loop of ``build_cspace``).
+    """
+    rule = f"finite {what} (x, y), shape (..., 2)"
+    if value is None or isinstance(value, (str, bytes, dict, set)):
+        raise TypeError(f"{name} must be {rule}, got {type(value).__name__} {value!r:.60}")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be {rule}, got {value!r:.60}") from None
+    if isinstance(value, np.ndarray) and value.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be {rule}, got an array of dtype {value.dtype}")
+    if arr.shape[-1:] != (2,):
+        raise ValueError(f"{name} must be {rule}, got shape {arr.shape}")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be {rule}; it holds NaN or an infinity")
+    return arr
+
+
 def _split(p: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray]:
-    p = np.asarray(p, dtype=float)
-    q = np.asarray(q, dtype=float)
-    if p.shape[-1:] != (2,) or q.shape[-1:] != (2,):
-        raise ValueError("segment endpoints need a last axis of length 2")
+    """Segment ends ``p`` and ``q`` as finite float points that broadcast together."""
+    p = _points("p", p, "segment endpoints")
+    q = _points("q", q, "segment endpoints")
+    try:
+        np.broadcast_shapes(p.shape, q.shape)
+    except ValueError:
+        raise ValueError(
+            f"p and q must broadcast together, got shapes {p.shape} and {q.shape}"
+        ) from None
     return p, q
 
 
@@ -63,7 +89,7 @@ def segment_point_distance(p: ArrayLike, q: ArrayLike, c: ArrayLike) -> NDArray:
     5.0
     """
     p, q = _split(p, q)
-    c = np.asarray(c, dtype=float)
+    c = _points("c", c)
     d = q - p
     w = c - p
     dd = np.sum(d * d, axis=-1)
@@ -152,8 +178,17 @@ class Circle:
         return self.center, self.radius + 2 * self._tol
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """True where a point lies in the closed disc (within the contact tolerance)."""
-        pts = np.asarray(points, dtype=float)
+        """True where a point lies in the closed disc (within the contact tolerance).
+
+        ``points`` has shape ``(..., 2)``, finite; another shape or a NaN is a
+        ``ValueError`` naming ``points``.
+
+        Examples
+        --------
+        >>> Circle((0, 0), 1).contains([[0, 1], [1, 1]]).tolist()
+        [True, False]
+        """
+        pts = _points("points", points)
         d = np.hypot(pts[..., 0] - self.center[0], pts[..., 1] - self.center[1])
         return d <= self.radius + self._tol
 
@@ -222,8 +257,14 @@ class Rectangle:
         return (cx, cy), math.hypot(self.xmax - cx, self.ymax - cy) * (1 + 1e-12) + 3 * self._tol
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """True where a point lies in the closed rectangle (within the contact tolerance)."""
-        pts = np.asarray(points, dtype=float)
+        """True where a point lies in the closed rectangle (within the contact tolerance).
+
+        Examples
+        --------
+        >>> Rectangle(0, 1, 0, 1).contains([[1, 1], [2, 0]]).tolist()
+        [True, False]
+        """
+        pts = _points("points", points)
         x, y = pts[..., 0], pts[..., 1]
         t = self._tol
         return (
@@ -296,8 +337,14 @@ class Workspace:
         return hit
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """True where a point is inside the box and outside every obstacle."""
-        pts = np.asarray(points, dtype=float)
+        """True where a point is inside the box and outside every obstacle.
+
+        Examples
+        --------
+        >>> Workspace(obstacles=[Circle((50, 50), 5)]).contains([[10, 10], [50, 52]]).tolist()
+        [True, False]
+        """
+        pts = _points("points", points)
         tol = contact_tolerance(*self.bounds)
         xmin, xmax, ymin, ymax = np.add(self.bounds, (-tol, tol, -tol, tol))
         x, y = pts[..., 0], pts[..., 1]

@@ -26,6 +26,10 @@ __all__ = ["Arm", "UnreachableError"]
 # the arm is stretched or folded and both elbow branches coincide.
 _BOUNDARY_RTOL = 1e-9
 
+# Below this total length (workspace units) the inverse is solved on the arm scaled to a unit
+# total length: the squares of its lengths and distances would lose every digit.
+_TINY_LENGTH = 1e-100
+
 
 def _broadcast_finite(
     first: tuple[str, ArrayLike], second: tuple[str, ArrayLike], what: str
@@ -168,6 +172,16 @@ class Arm:
         px, py = _broadcast_finite(("x", x), ("y", y), "finite target coordinates")
         dx = px - self.base[0]
         dy = py - self.base[1]
+        scale = self.l1 + self.l2
+        if scale < _TINY_LENGTH:
+            # squares of such lengths underflow (l1 * l2 is 0 below 1e-162): solve the same
+            # problem scaled to l1 + l2 = 1 (the angles do not depend on the scale)
+            unit = Arm(self.l1 / scale, self.l2 / scale)
+            try:
+                with np.errstate(over="ignore"):  # a far target: unreachable either way
+                    return unit.inverse(dx / scale, dy / scale, elbow=elbow)
+            except UnreachableError:
+                pass  # raised below, in this arm's own units
         d2 = dx * dx + dy * dy
         d = np.sqrt(d2)
         inner, outer = self.reach

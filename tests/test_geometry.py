@@ -132,3 +132,50 @@ def test_nearly_parallel_segments_give_no_warning():
         # dy = 1e-310 is not zero, and (ymin - 0) / dy overflows to inf
         assert not rect.segment_hits([0, 0], [30, 1e-310])
         assert Rectangle(10, 20, -5, 5).segment_hits([0, 0], [30, 1e-310])
+
+
+# Issue 24: a NaN end and a wrong shape were answered (False, True) instead of refused.
+
+SHAPES = [Circle((50, 50), 5), Rectangle(40, 60, 40, 60)]
+
+
+@pytest.mark.parametrize("shape", SHAPES, ids=["circle", "rectangle"])
+@pytest.mark.parametrize("bad", [[np.nan, 0.0], [np.inf, 0.0], [0.0, -np.inf]])
+def test_a_non_finite_segment_end_is_refused(shape, bad):
+    with pytest.raises(ValueError, match="p must"):  # Circle said False: "no contact"
+        shape.segment_hits(bad, [1, 1])
+    with pytest.raises(ValueError, match="q must"):
+        shape.segment_hits([1, 1], bad)
+    with pytest.raises(ValueError, match="p must"):
+        Workspace(obstacles=[shape]).segment_collides(bad, [1, 1])
+
+
+@pytest.mark.parametrize("owner", [*SHAPES, Workspace()], ids=["circle", "rectangle", "box"])
+def test_contains_refuses_a_wrong_shape_a_nan_and_a_non_number(owner):
+    with pytest.raises(ValueError, match="points must"):  # [0, 0, 0] was read as (0, 0)
+        owner.contains([0, 0, 0])
+    with pytest.raises(ValueError, match="points must"):
+        owner.contains([np.nan, 50])
+    with pytest.raises(TypeError, match="points must"):
+        owner.contains(None)
+    with pytest.raises(TypeError, match="points must"):
+        owner.contains("50, 50")
+
+
+def test_segment_ends_must_broadcast_and_be_points():
+    c = Circle((50, 50), 5)
+    with pytest.raises(ValueError, match="p and q"):
+        c.segment_hits(np.zeros((3, 2)), np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="q must"):
+        c.segment_hits([0, 0], [1, 1, 1])
+    with pytest.raises(TypeError, match="p must"):
+        c.segment_hits(None, [1, 1])
+    with pytest.raises(TypeError, match="c must"):
+        segment_point_distance([0, 0], [1, 1], None)
+
+
+def test_valid_points_keep_their_answers():
+    c = Circle((0, 0), 1)
+    assert c.contains([[0, 1], [1, 1], [0.6, 0.8]]).tolist() == [True, False, True]
+    assert c.segment_hits([[-2, 0], [-2, 2]], [[2, 0], [2, 2]]).tolist() == [True, False]
+    assert Workspace().contains(np.array([[0, 100], [100.5, 0]])).tolist() == [True, False]

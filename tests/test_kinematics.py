@@ -190,8 +190,34 @@ def test_inverse_names_its_bad_arguments():
         ((1, 2, 3), ValueError),
         ((0, np.nan), ValueError),
         ((1e300, 0), ValueError),
+        ((True, 0), TypeError),  # issue 24: was the base (1.0, 0.0)
+        ([0, np.bool_(False)], TypeError),
     ],
 )
 def test_bad_bases_are_refused(base, error):
     with pytest.raises(error, match="base"):
         Arm(35, 35, base=base)
+
+
+# Issue 24: Arm(1e-300, 1e-300).inverse(1e-300, 0) returned (nan, nan).
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-200, 1e-120, 1e-101])
+@pytest.mark.parametrize("elbow", ["up", "down"])
+def test_inverse_of_a_tiny_arm_is_the_unit_arms_scaled(scale, elbow):
+    arm = Arm(scale, scale)
+    alpha, beta = arm.inverse(scale, 0.0, elbow=elbow)
+    assert np.isfinite(alpha) and np.isfinite(beta)
+    # the same shape as the unit arm reaching (1, 0): an equilateral triangle
+    want = Arm(1.0, 1.0).inverse(1.0, 0.0, elbow=elbow)
+    assert float(alpha) == pytest.approx(float(want[0]), abs=1e-12)
+    assert float(beta) == pytest.approx(float(want[1]), abs=1e-12)
+    tip = Arm(1.0, 1.0).forward(alpha, beta)[1] * scale  # the tiny arm's tip, by hand
+    assert tip == pytest.approx([scale, 0.0], abs=1e-9 * scale)
+
+
+def test_a_tiny_arm_still_refuses_an_unreachable_target_in_its_own_units():
+    with pytest.raises(UnreachableError, match="3e-300"):
+        Arm(1e-300, 2e-300).inverse(1.0, 1.0)
+    with pytest.raises(UnreachableError):
+        Arm(1e-300, 2e-300).inverse(0.0, 0.0)  # inside the inner circle, radius 1e-300
