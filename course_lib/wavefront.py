@@ -28,14 +28,23 @@ from __future__ import annotations
 
 import itertools
 import math
-import operator
 from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._constants import TWO_PI
-from ._validate import check_memory, configuration, flag, instance, number
+from ._constants import MAX_GRID_NDIM, TWO_PI
+from ._validate import cell as grid_cell
+from ._validate import (
+    check_memory,
+    configuration,
+    flag,
+    instance,
+    integer,
+    number,
+    readonly,
+    step_counts,
+)
 from ._validate import path as path_of
 from .cspace import CSpace, collides
 from .geometry import Workspace
@@ -66,9 +75,6 @@ MOORE_STEPS: tuple[tuple[int, int], ...] = (
     (-1, 1),
 )
 
-# first_collision refuses to test more configurations than this (memory is bounded by
-# chunking, but a tiny max_step_deg on a long path would otherwise run for a very long time).
-_MAX_CHECKS = 50_000_000
 _CHUNK_POINTS = 1 << 16
 # neighbour tables up to this size are cached (0.5 deg in 2-D: 33 MiB)
 _CACHE_MAX_BYTES = 40 * 2**20
@@ -80,6 +86,18 @@ def moore_steps(ndim: int) -> tuple[tuple[int, ...], ...]:
     In 2-D they are :data:`MOORE_STEPS` (compass order); otherwise every offset in
     ``{-1, 0, 1}**ndim`` except zero, in lexicographic order.
 
+    Parameters
+    ----------
+    ndim : int
+        Axes of the grid, 1 to 10 (a bool is not a count).
+
+    Raises
+    ------
+    TypeError
+        For an ``ndim`` that is not an integer.
+    ValueError
+        For ``ndim`` below 1 or above 10 (25 axes would list 8.5e11 steps).
+
     Examples
     --------
     >>> moore_steps(1)
@@ -87,15 +105,10 @@ def moore_steps(ndim: int) -> tuple[tuple[int, ...], ...]:
     >>> len(moore_steps(3))
     26
     """
+    ndim = integer("ndim", ndim, low=1, high=MAX_GRID_NDIM)
     if ndim == 2:
         return MOORE_STEPS
     return tuple(d for d in itertools.product((-1, 0, 1), repeat=ndim) if any(d))
-
-
-def _frozen(a: NDArray) -> NDArray:
-    """A read-only copy of ``a`` over immutable memory: its WRITEABLE flag cannot be set again."""
-    out = np.frombuffer(a.tobytes(), dtype=a.dtype).reshape(a.shape)
-    return out
 
 
 def _neighbour_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
@@ -114,7 +127,7 @@ def _neighbour_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
 
 @lru_cache(maxsize=4)
 def _cached_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
-    return _frozen(_build_table(shape, wrap))
+    return readonly(_build_table(shape, wrap))
 
 
 def _build_table(shape: tuple[int, ...], wrap: bool) -> NDArray[np.intp]:
@@ -189,29 +202,9 @@ def _occupancy(occupied: ArrayLike) -> NDArray[np.bool_]:
         raise TypeError(f"occupied must be a boolean array, got dtype {occ.dtype}")
     if occ.ndim < 1 or occ.size == 0:
         raise ValueError(f"occupied must be a non-empty grid, got shape {occ.shape}")
+    if occ.ndim > MAX_GRID_NDIM:
+        raise ValueError(f"occupied must have at most {MAX_GRID_NDIM} axes, got shape {occ.shape}")
     return occ
-
-
-def _cell(name: str, cell: object, shape: tuple[int, ...]) -> tuple[int, ...]:
-    """``cell`` as a tuple of in-range indices into a grid of ``shape``."""
-    try:
-        items = tuple(cell)  # type: ignore[arg-type]
-    except TypeError:
-        raise TypeError(
-            f"{name} must be a tuple of {len(shape)} cell indices, got {cell!r}"
-        ) from None
-    if len(items) != len(shape):
-        raise ValueError(
-            f"{name} must have {len(shape)} indices for a grid of shape {shape}, got {cell!r}"
-        )
-    out = []
-    for k in items:
-        if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, np.integer)):
-            raise TypeError(f"{name} must hold integer cell indices, got {cell!r}")
-        out.append(operator.index(k))
-    if any(not 0 <= k < s for k, s in zip(out, shape)):
-        raise ValueError(f"{name} {tuple(out)} is outside the grid of shape {shape}")
-    return tuple(out)
 
 
 def _check_wave_memory(shape: tuple[int, ...], corner_cutting: bool, *, walk: bool = False) -> None:
@@ -334,7 +327,7 @@ def wave_labels(
     occ = _occupancy(occupied)
     wrap = flag("wrap", wrap)
     corner_cutting = flag("corner_cutting", corner_cutting)
-    g = _cell("goal", goal, occ.shape)
+    g = grid_cell("goal", goal, occ.shape)
     if occ[g]:
         raise ValueError(f"goal cell {g} is occupied; the wave-front needs a free goal")
     _check_wave_memory(occ.shape, corner_cutting)
@@ -349,6 +342,8 @@ def _labels_grid(labels: ArrayLike) -> NDArray[np.integer]:
         raise TypeError(f"labels must be an integer wave grid, got dtype {lab.dtype}")
     if lab.ndim < 1 or lab.size == 0:
         raise ValueError(f"labels must be a non-empty grid, got shape {lab.shape}")
+    if lab.ndim > MAX_GRID_NDIM:
+        raise ValueError(f"labels must have at most {MAX_GRID_NDIM} axes, got shape {lab.shape}")
     return lab
 
 
@@ -480,7 +475,7 @@ def wave_path(
     lab = _labels_grid(labels)
     wrap = flag("wrap", wrap)
     corner_cutting = flag("corner_cutting", corner_cutting)
-    s = _cell("start", start, lab.shape)
+    s = grid_cell("start", start, lab.shape)
     value = int(lab[s])
     if value == 1:
         raise ValueError(f"start cell {s} is an obstacle (labelled 1)")
@@ -728,18 +723,8 @@ def first_collision(
     # the short way round for any joint that changes by more than half a turn
     long_way = np.abs(delta) > np.pi
     delta = np.where(long_way, (delta + np.pi) % TWO_PI - np.pi, delta)
-    # Count in floats first: a tiny step makes the count too large for any integer type
-    # (it used to wrap round to a small number and pass a colliding path).
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        counts_f = np.ceil(np.max(np.abs(delta), axis=1) / np.radians(step))
-    counts_f = np.where(np.isnan(counts_f), 0.0, counts_f)  # a zero-length segment
-    total_f = float(np.sum(np.maximum(counts_f, 1.0) + 1.0))
-    if not total_f <= _MAX_CHECKS:
-        raise ValueError(
-            f"max_step_deg={step:g} would test {total_f:,.3g} configurations on this path "
-            f"(the limit is {_MAX_CHECKS:,}); use a larger max_step_deg"
-        )
-    steps = np.maximum(counts_f.astype(np.int64), 1)
+    # counted in floats by the shared rule: a tiny step is refused, never wrapped round
+    steps = step_counts("max_step_deg", np.max(np.abs(delta), axis=1), step)
     counts = steps + 1  # both endpoints of every segment
     ends = np.cumsum(counts)
     seg_lo = 0

@@ -26,7 +26,9 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from ._validate import check_memory
+from ._constants import MAX_GRID_NDIM
+from ._validate import cell as grid_cell
+from ._validate import check_memory, configuration, flag, instance, integer, readonly
 from .cspace import CSpace
 from .result import PlanResult
 
@@ -44,7 +46,6 @@ __all__ = [
 MAX_CELLS = 1 << 22
 
 
-@lru_cache(maxsize=8)
 def moore_offsets(ndim: int) -> NDArray[np.intp]:
     """All ``3**ndim - 1`` Moore offsets in ``{-1, 0, 1}^ndim``, lexicographic order.
 
@@ -54,17 +55,27 @@ def moore_offsets(ndim: int) -> NDArray[np.intp]:
     [[-1, -1], [-1, 0], [-1, 1], [0, -1], [0, 1], [1, -1], [1, 0], [1, 1]]
     >>> len(moore_offsets(3))
     26
+
+    ``ndim`` is an integer from 1 to 10 (a bool is not a count); the array is read-only for
+    good (it is shared by every caller).
     """
+    return _offsets(integer("ndim", ndim, low=1, high=MAX_GRID_NDIM))
+
+
+@lru_cache(maxsize=8)
+def _offsets(ndim: int) -> NDArray[np.intp]:
     offs = [o for o in itertools.product((-1, 0, 1), repeat=ndim) if any(o)]
-    arr = np.array(offs, dtype=np.intp)
-    arr.flags.writeable = False
-    return arr
+    return readonly(np.array(offs, dtype=np.intp))
 
 
 def _occupancy(occupied: ArrayLike) -> NDArray[np.bool_]:
+    if occupied is None or isinstance(occupied, (str, bytes)):
+        raise TypeError(f"occupied must be a boolean array, got {type(occupied).__name__}")
     occ = np.asarray(occupied)
     if occ.dtype != bool:
         raise TypeError(f"occupied must be a boolean array, got dtype {occ.dtype}")
+    if occ.ndim > MAX_GRID_NDIM:
+        raise ValueError(f"occupied must have at most {MAX_GRID_NDIM} axes, got shape {occ.shape}")
     if occ.ndim < 1 or min(occ.shape) < 3:
         raise ValueError(f"occupied needs every axis at least 3 long, got shape {occ.shape}")
     if occ.size > MAX_CELLS:
@@ -81,12 +92,7 @@ def _occupancy(occupied: ArrayLike) -> NDArray[np.bool_]:
 
 
 def _cell(name: str, cell: ArrayLike, occ: NDArray[np.bool_]) -> int:
-    try:
-        c = tuple(int(k) for k in np.asarray(cell).ravel())
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a tuple of {occ.ndim} integers, got {cell!r}") from None
-    if len(c) != occ.ndim or any(not 0 <= k < n for k, n in zip(c, occ.shape)):
-        raise ValueError(f"{name} must be a cell index inside shape {occ.shape}, got {cell!r}")
+    c = grid_cell(name, cell, occ.shape)
     if occ[c]:
         raise ValueError(f"{name} cell {c} is occupied; it must be free")
     return int(np.ravel_multi_index(c, occ.shape))
@@ -108,7 +114,8 @@ def grid_graph(
     (20, 23.313708)
     """
     occ = _occupancy(occupied)
-    s, d, w = _edges(occ, bool(wrap), bool(corner_cutting))
+    wrap, corner_cutting = flag("wrap", wrap), flag("corner_cutting", corner_cutting)
+    s, d, w = _edges(occ, wrap, corner_cutting)
     return csr_matrix((w, (s, d)), shape=(occ.size, occ.size))
 
 
@@ -199,8 +206,9 @@ def weighted_costs(
            [2.   , 2.414, 2.828, 3.828]])
     """
     occ = _occupancy(occupied)
+    wrap, corner_cutting = flag("wrap", wrap), flag("corner_cutting", corner_cutting)
     g = _cell("goal", goal, occ)
-    cost, _ = _free_dijkstra(occ, g, bool(wrap), bool(corner_cutting))
+    cost, _ = _free_dijkstra(occ, g, wrap, corner_cutting)
     return cost.reshape(occ.shape)
 
 
@@ -233,9 +241,10 @@ def weighted_path(
     ([2, 0], [2, 4], 5, [0, 1, 2])
     """
     occ = _occupancy(occupied)
+    wrap, corner_cutting = flag("wrap", wrap), flag("corner_cutting", corner_cutting)
     s = _cell("start", start, occ)
     g = _cell("goal", goal, occ)
-    _, pred = _free_dijkstra(occ, g, bool(wrap), bool(corner_cutting))
+    _, pred = _free_dijkstra(occ, g, wrap, corner_cutting)
     if s != g and pred[s] < 0:
         return None
     cells = [s]
@@ -265,14 +274,12 @@ def weighted_wavefront_path(
     >>> r.status, r.path.shape[1]
     ('reached', 2)
     """
-    if not isinstance(cspace, CSpace):
-        raise TypeError(f"cspace must be a CSpace, got {type(cspace).__name__}")
+    instance("cspace", cspace, CSpace)
     cells = []
     for name, q in (("start", start), ("goal", goal)):
-        q = np.asarray(q, dtype=float)
-        if q.shape != (2,) or not np.all(np.isfinite(q)):
-            raise ValueError(f"{name} must be one finite configuration (alpha, beta), got {q!r}")
+        q = configuration(name, q)
         cells.append(tuple(int(k) for k in cspace.cell_of(q)))
+    wrap, corner_cutting = flag("wrap", wrap), flag("corner_cutting", corner_cutting)
     path = weighted_path(
         cspace.occupied, cells[0], cells[1], wrap=wrap, corner_cutting=corner_cutting
     )

@@ -609,3 +609,50 @@ def test_wave_path_is_the_documented_walk_on_the_course_cspace():
             got = wave_path(lab, start, wrap=wrap)
             want = straightest_walk(lab, start, goal, MOORE_STEPS, wrap=wrap)
             assert [tuple(int(k) for k in c) for c in got] == want
+
+
+# Issue 24: moore_steps(25) ran until killed; moore_steps(True) was accepted.
+
+
+def test_moore_steps_bounded_and_counts_are_integers():
+    import time
+
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match="ndim"):
+        moore_steps(25)
+    assert time.perf_counter() - t0 < 1.0
+    with pytest.raises(ValueError, match="ndim"):
+        moore_steps(0)
+    for bad in (True, False, 2.0, "2", None, np.nan):
+        with pytest.raises(TypeError, match="ndim"):
+            moore_steps(bad)
+    assert moore_steps(np.int64(2)) == moore_steps(2)
+    assert len(moore_steps(10)) == 3**10 - 1
+
+
+def test_a_grid_of_too_many_axes_is_refused_before_listing_its_steps():
+    grid = np.zeros((1,) * 11, dtype=bool)
+    with pytest.raises(ValueError, match="occupied"):
+        wave_labels(grid, (0,) * 11)
+    with pytest.raises(ValueError, match="labels"):
+        wave_path(np.full((1,) * 11, 2), (0,) * 11)
+
+
+@pytest.mark.parametrize("goal", [(0.9, 0), (True, False), np.array([0.0, 0.0]), "00"])
+def test_a_goal_cell_is_integers(goal):
+    with pytest.raises(TypeError, match="goal"):
+        wave_labels(np.zeros((3, 3), dtype=bool), goal)
+
+
+def test_zero_d_integer_arrays_are_cell_indices():
+    occ = np.zeros((3, 3), dtype=bool)
+    want = wave_labels(occ, (1, 2))
+    np.testing.assert_array_equal(wave_labels(occ, (np.array(1), np.array(2))), want)
+
+
+def test_the_cached_neighbour_table_is_read_only_for_good():
+    table = _cached_table((5, 5), False)
+    with pytest.raises(ValueError):
+        table.flags.writeable = True
+    with pytest.raises(ValueError):
+        np.ndarray.setflags(table.base, write=True)

@@ -236,3 +236,70 @@ def test_shortened_weighted_path_is_free_by_the_dense_check():
     path = weighted_wavefront_path(s.cspace(), s.start_q(), s.goal_q()).path
     short = shortcut(path, partial(first_collision, s.arm, s.workspace))
     assert first_collision(s.arm, s.workspace, short) is None
+
+
+# Issue 24: the weighted wave validated neither its flags nor its cells.
+
+
+@pytest.mark.parametrize("flag", ["no", 0, 1, None, np.nan])
+@pytest.mark.parametrize("name", ["wrap", "corner_cutting"])
+def test_flags_are_true_or_false(name, flag):
+    occ = np.zeros((3, 3), dtype=bool)
+    with pytest.raises(TypeError, match=f"{name} must be True or False"):  # "no" wrapped
+        weighted_costs(occ, (0, 0), **{name: flag})
+    with pytest.raises(TypeError, match=name):
+        weighted_path(occ, (0, 0), (2, 2), **{name: flag})
+    with pytest.raises(TypeError, match=name):
+        grid_graph(occ, **{name: flag})
+    cs = scenarios.PATH_1.cspace()
+    with pytest.raises(TypeError, match=name):
+        weighted_wavefront_path(
+            cs, scenarios.PATH_1.start_q(), scenarios.PATH_1.goal_q(), **{name: flag}
+        )
+
+
+@pytest.mark.parametrize("goal", [(0.9, 0), (True, False), (np.float64(1.0), 0), ("0", "0")])
+def test_a_cell_is_integers_never_truncated_nor_bools(goal):
+    occ = np.zeros((3, 3), dtype=bool)
+    with pytest.raises(TypeError, match="goal"):  # (0.9, 0) was (0, 0); (True, False) (1, 0)
+        weighted_costs(occ, goal)
+    with pytest.raises(TypeError, match="start"):
+        weighted_path(occ, goal, (2, 2))
+
+
+def test_cells_of_numpy_integers_are_cells():
+    occ = np.zeros((3, 4), dtype=bool)
+    want = weighted_costs(occ, (1, 2))
+    np.testing.assert_array_equal(weighted_costs(occ, (np.int64(1), np.intp(2))), want)
+    np.testing.assert_array_equal(weighted_costs(occ, np.array([1, 2])), want)
+
+
+@pytest.mark.parametrize("q", [[np.nan, 0.0], [0.0, 0.0, 0.0], None, "start", [True, 0.0]])
+def test_configurations_are_checked_by_the_shared_vocabulary(q):
+    cs = scenarios.PATH_1.cspace()
+    with pytest.raises((TypeError, ValueError), match="start must"):
+        weighted_wavefront_path(cs, q, scenarios.PATH_1.goal_q())
+
+
+def test_moore_offsets_bounded_and_read_only_for_good():
+    with pytest.raises(TypeError, match="ndim"):
+        moore_offsets(True)
+    with pytest.raises(TypeError, match="ndim"):
+        moore_offsets(2.0)
+    with pytest.raises(ValueError, match="ndim"):  # 25 would list 8.5e11 offsets
+        moore_offsets(25)
+    with pytest.raises(ValueError, match="ndim"):
+        moore_offsets(0)
+    shared = moore_offsets(2)
+    with pytest.raises(ValueError):  # was: shared.flags.writeable = True, for every caller
+        shared.flags.writeable = True
+    with pytest.raises(ValueError):
+        np.ndarray.setflags(shared.base, write=True)
+    assert moore_offsets(2).tolist()[0] == [-1, -1]
+
+
+def test_an_occupancy_of_too_many_axes_is_refused():
+    with pytest.raises(ValueError, match="occupied"):
+        weighted_costs(np.zeros((3,) * 11, dtype=bool), (0,) * 11)  # 177,147 cells, 11 axes
+    with pytest.raises(TypeError, match="occupied"):
+        weighted_costs(None, (0, 0))
