@@ -23,7 +23,16 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import check_memory, number
+from ._constants import MAX_COORDINATE, TWO_PI
+from ._validate import (
+    check_memory,
+    configurations,
+    finite_array,
+    instance,
+    number,
+    pair,
+    readonly,
+)
 from .geometry import Workspace
 from .kinematics import Arm
 
@@ -37,8 +46,6 @@ __all__ = [
     "START3",
     "GOAL3",
 ]
-
-TWO_PI = 2.0 * np.pi
 
 #: The largest 3-D grid :func:`build_cspace3` agrees to make: 180**3 cells (2 deg). Its
 #: occupancy is only 5.6 MiB, but the work grows with the cells: a finer grid is refused
@@ -56,9 +63,17 @@ class Arm3:
     Parameters
     ----------
     l1, l2, l3 : float
-        Link lengths in workspace units; positive and finite.
+        Link lengths in workspace units; positive, at most 1e9 (a bool is not a length).
     base : (float, float)
-        Position of the first joint, workspace units.
+        Position of the first joint, workspace units; two finite numbers (not bools).
+
+    Raises
+    ------
+    TypeError
+        For a length or base that is not numbers.
+    ValueError
+        For a length that is not positive, not finite or over 1e9, a base that is not two
+        finite numbers of at most 1e9 in size.
 
     Examples
     --------
@@ -74,14 +89,13 @@ class Arm3:
 
     def __post_init__(self) -> None:
         for name in ("l1", "l2", "l3"):
-            value = number(name, getattr(self, name), low=0, strict=True, unit="a length")
+            value = number(
+                name, getattr(self, name), low=0, strict=True, high=MAX_COORDINATE, unit="a length"
+            )
             object.__setattr__(self, name, value)
-        try:
-            bx, by = (float(c) for c in self.base)
-        except (TypeError, ValueError):
-            raise ValueError(f"base must be a pair of numbers (x, y), got {self.base!r}") from None
-        if not (math.isfinite(bx) and math.isfinite(by)):
-            raise ValueError(f"base must be finite, got {self.base!r}")
+        bx, by = pair("base", self.base)
+        for name, c in (("base x", bx), ("base y", by)):
+            number(name, c, low=-MAX_COORDINATE, high=MAX_COORDINATE)
         object.__setattr__(self, "base", (bx, by))
 
     @property
@@ -153,13 +167,8 @@ class Arm3:
 
 
 def _configs(name: str, q: ArrayLike) -> NDArray[np.float64]:
-    try:
-        arr = np.asarray(q, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be configurations (q1, q2, q3) in radians") from None
-    if arr.shape[-1:] != (3,):
-        raise ValueError(f"{name} needs a last axis of 3 (q1, q2, q3), got shape {arr.shape}")
-    return arr
+    """Finite configurations ``(..., 3)`` as a fresh float array (the shared vocabulary)."""
+    return configurations(name, q, joints=3)
 
 
 def collides3(arm: Arm3, workspace: Workspace, q: ArrayLike) -> NDArray[np.bool_]:
@@ -175,10 +184,8 @@ def collides3(arm: Arm3, workspace: Workspace, q: ArrayLike) -> NDArray[np.bool_
     >>> collides3(Arm3(30, 25, 20, base=(50, 10)), ws, q).tolist()
     [True, False]
     """
-    if not isinstance(arm, Arm3):
-        raise ValueError(f"arm must be an Arm3, got {arm!r}")
-    if not isinstance(workspace, Workspace):
-        raise ValueError(f"workspace must be a Workspace, got {workspace!r}")
+    instance("arm", arm, Arm3)
+    instance("workspace", workspace, Workspace)
     p1, p2, tip = arm.forward(q)
     base = np.broadcast_to(np.asarray(arm.base), p1.shape)
     hit = workspace.segment_collides(base, p1)
@@ -194,8 +201,9 @@ class CSpace3:
     ----------
     occupied : ndarray of bool, shape (N, N, N), read-only
         ``occupied[i, j, k]`` is True when ``(angles[i], angles[j], angles[k])`` collides.
-    angles : ndarray, shape (N,)
-        Sample angles of every joint, radians, ``m * 2*pi/N``.
+        A copy over immutable memory: it cannot be made writeable again.
+    angles : ndarray, shape (N,), read-only
+        Sample angles of every joint, radians, ``m * 2*pi/N``; read-only for good too.
     resolution_deg : float
         ``360 / N``.
     arm : Arm3
@@ -209,15 +217,28 @@ class CSpace3:
     workspace: Workspace
 
     def __post_init__(self) -> None:
-        occ = np.asarray(self.occupied)
-        if occ.ndim != 3 or len(set(occ.shape)) != 1 or occ.dtype != bool:
-            raise ValueError(f"occupied must be a cubic bool array, got {occ.dtype} {occ.shape}")
-        occ = occ.copy() if occ.flags.writeable else occ
-        occ.flags.writeable = False
-        object.__setattr__(self, "occupied", occ)
-        angles = np.array(self.angles, dtype=float)
-        angles.flags.writeable = False
-        object.__setattr__(self, "angles", angles)
+        if not isinstance(self.occupied, np.ndarray):
+            raise TypeError(
+                f"occupied must be a cubic bool array, got {type(self.occupied).__name__}"
+            )
+        occ = self.occupied
+        if occ.dtype != bool:
+            raise TypeError(f"occupied must be a cubic bool array, got dtype {occ.dtype}")
+        if occ.ndim != 3 or len(set(occ.shape)) != 1 or occ.shape[0] < 1:
+            raise ValueError(f"occupied must be a cubic bool array, got shape {occ.shape}")
+        object.__setattr__(self, "occupied", readonly(occ))
+        n = occ.shape[0]
+        angles = finite_array("angles", self.angles, "finite sample angles in radians")
+        if angles.shape != (n,):
+            raise ValueError(f"angles must have shape ({n},), one per sample, got {angles.shape}")
+        object.__setattr__(self, "angles", readonly(angles))
+        object.__setattr__(
+            self,
+            "resolution_deg",
+            number("resolution_deg", self.resolution_deg, low=0, strict=True),
+        )
+        instance("arm", self.arm, Arm3)
+        instance("workspace", self.workspace, Workspace)
 
     @property
     def n(self) -> int:
@@ -245,8 +266,25 @@ class CSpace3:
         return int(k[0]), int(k[1]), int(k[2])
 
     def q_of(self, cells: ArrayLike) -> NDArray[np.float64]:
-        """Configurations of cells given as an integer array of shape ``(..., 3)``."""
-        return self.angles[np.asarray(cells, dtype=np.intp) % self.n]
+        """Configurations of cells given as an integer array of shape ``(..., 3)``.
+
+        Indices are taken modulo ``N``; floats and bools are a ``TypeError`` (never
+        truncated), another last axis a ``ValueError``.
+
+        Examples
+        --------
+        >>> cs = build_cspace3(Arm3(30, 25, 20, base=(50, 10)), Workspace(), 30)
+        >>> np.degrees(cs.q_of([0, 1, 12])).round(6).tolist()
+        [0.0, 30.0, 0.0]
+        """
+        if cells is None or isinstance(cells, (str, bytes)):
+            raise TypeError(f"cells must be integer cell indices, shape (..., 3), got {cells!r}")
+        idx = np.asarray(cells)
+        if idx.dtype.kind not in "iu":
+            raise TypeError(f"cells must be integer cell indices, shape (..., 3), got {idx.dtype}")
+        if idx.shape[-1:] != (3,):
+            raise ValueError(f"cells must have a last axis of 3, got shape {idx.shape}")
+        return self.angles[idx.astype(np.intp) % self.n]
 
     @property
     def nbytes(self) -> int:
@@ -285,10 +323,8 @@ def build_cspace3(arm: Arm3, workspace: Workspace, resolution_deg: float = 10.0)
     >>> cs.occupied.shape, bool(cs.occupied[9, 0, 0]), bool(cs.occupied[27, 0, 0])
     ((36, 36, 36), False, True)
     """
-    if not isinstance(arm, Arm3):
-        raise ValueError(f"arm must be an Arm3, got {arm!r}")
-    if not isinstance(workspace, Workspace):
-        raise ValueError(f"workspace must be a Workspace, got {workspace!r}")
+    instance("arm", arm, Arm3)
+    instance("workspace", workspace, Workspace)
     r = number("resolution_deg", resolution_deg, low=0, strict=True, unit="degrees")
     n = int(round(360.0 / r))
     if n < 3:
@@ -332,7 +368,6 @@ ARM3 = Arm3(30.0, 25.0, 20.0, base=(50.0, 10.0))
 #: Its task, like ``PATH_1``'s: the tip from ``(20, 70)``, last link pointing at 120 deg
 #: from +x, elbows up (:data:`START3`) to ``(60, 40)``, last link at -30 deg (:data:`GOAL3`).
 #: The straight joint-space line between them hits the disc.
-START3 = ARM3.inverse(20, 70, math.radians(120))
-GOAL3 = ARM3.inverse(60, 40, math.radians(-30))
-START3.flags.writeable = False
-GOAL3.flags.writeable = False
+#: Both are read-only for good (over immutable memory): ``START3[:] = 9`` raises.
+START3 = readonly(ARM3.inverse(20, 70, math.radians(120)))
+GOAL3 = readonly(ARM3.inverse(60, 40, math.radians(-30)))

@@ -11,12 +11,15 @@ two- or three-link arm in a workspace.
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._validate import number
+from ._constants import TWO_PI
+from ._validate import configurations, function, instance, number, step_counts
+from ._validate import path as path_of
 from .arm3 import Arm3, collides3
 from .cspace import collides
 from .geometry import Workspace
@@ -31,19 +34,26 @@ __all__ = [
     "shortcut",
 ]
 
-TWO_PI = 2.0 * np.pi
-
 #: A vectorised collision test: configurations ``(..., d)`` to a bool array ``(...)``.
 CollisionTest = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
 
-# segments_clear tests about this many configurations per vectorised call
+# segments_clear tests about this many configurations per vectorised call (and refuses a
+# request for more than _constants.MAX_DENSE_CHECKS in all, by the shared step_counts rule)
 _CHUNK_POINTS = 1 << 16
-# and refuses a request for more than this many in all
-_MAX_CHECKS = 50_000_000
 
 
 def collision_test(arm: Arm | Arm3, workspace: Workspace) -> CollisionTest:
     """The exact collision test of a two- or three-link ``arm`` as one function of ``q``.
+
+    The test takes configurations of shape ``(..., 2)`` for an :class:`Arm` and
+    ``(..., 3)`` for an :class:`~course_lib.arm3.Arm3`, finite radians; any other shape is
+    a ``ValueError`` naming ``q`` (a third column is never silently ignored).
+
+    Raises
+    ------
+    TypeError
+        For an ``arm`` that is not an Arm or an Arm3, a ``workspace`` that is not a
+        Workspace.
 
     Examples
     --------
@@ -52,30 +62,32 @@ def collision_test(arm: Arm | Arm3, workspace: Workspace) -> CollisionTest:
     >>> test(np.array([PATH_1.start_q(), [-np.pi / 2, 0.0]])).tolist()  # down: through the floor
     [False, True]
     """
-    if not isinstance(workspace, Workspace):
-        raise ValueError(f"workspace must be a Workspace, got {workspace!r}")
+    instance("arm", arm, (Arm, Arm3), "an Arm or an Arm3")
+    instance("workspace", workspace, Workspace)
     if isinstance(arm, Arm):
 
         def test2(q: NDArray[np.float64]) -> NDArray[np.bool_]:
-            q = np.asarray(q, dtype=float)
+            q = configurations("q", q)
             return collides(arm, workspace, q[..., 0], q[..., 1])
 
         return test2
-    if isinstance(arm, Arm3):
-        return lambda q: collides3(arm, workspace, q)
-    raise ValueError(f"arm must be an Arm or an Arm3, got {arm!r}")
+    return lambda q: collides3(arm, workspace, q)
 
 
-def _path(path: ArrayLike, name: str = "path") -> NDArray[np.float64]:
-    try:
-        p = np.array(path, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of configurations, shape (M, d)") from None
-    if p.ndim != 2 or p.shape[0] < 1 or p.shape[1] < 1:
-        raise ValueError(f"{name} must have shape (M, d) with M >= 1, got {p.shape}")
-    if not np.all(np.isfinite(p)):
-        raise ValueError(f"{name} must hold finite angles (radians)")
-    return p
+def _path(path: ArrayLike, name: str = "path", joints: int | None = None) -> NDArray[np.float64]:
+    """A fresh finite ``(M, d)`` float path, ``M >= 1`` (``d == joints`` when given)."""
+    return path_of(name, path, joints=joints)
+
+
+def _hits(test: CollisionTest, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """``test(pts)`` as bools, one per configuration, or a ``TypeError`` naming ``test``."""
+    hit = np.asarray(test(pts))
+    if hit.shape != pts.shape[:-1] or hit.dtype.kind not in "bui":
+        raise TypeError(
+            f"test must return one bool per configuration, shape {pts.shape[:-1]}, got "
+            f"{type(hit).__name__} of dtype {hit.dtype} and shape {hit.shape}"
+        )
+    return hit.astype(bool)
 
 
 def _wrap(d: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -105,13 +117,12 @@ def tip_travel(arm: Arm | Arm3, path: ArrayLike) -> float:
     >>> round(tip_travel(arm, [[0, 0], [np.pi / 2, 0]]), 6)  # the stretched arm, a quarter turn
     2.828427
     """
-    p = _path(path)
+    instance("arm", arm, (Arm, Arm3), "an Arm or an Arm3")
     if isinstance(arm, Arm):
+        p = _path(path, joints=2)
         tips = arm.forward(p[:, 0], p[:, 1])[1]
-    elif isinstance(arm, Arm3):
-        tips = arm.forward(p)[-1]
     else:
-        raise ValueError(f"arm must be an Arm or an Arm3, got {arm!r}")
+        tips = arm.forward(_path(path, joints=3))[-1]
     return float(np.linalg.norm(np.diff(tips, axis=0), axis=1).sum())
 
 
@@ -146,20 +157,15 @@ def segments_clear(
     >>> segments_clear(test, [s, s], [s, g]).tolist()  # the straight line crosses the disc
     [True, False]
     """
-    step = np.radians(number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees"))
+    function("test", test, "a collision test, configurations (..., d) to bools")
+    step_deg = number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
     a = _path(p, "p")
     b = _path(q, "q")
     if a.shape != b.shape:
         raise ValueError(f"p and q must have the same shape, got {a.shape} and {b.shape}")
     delta = _wrap(b - a)
-    steps = np.maximum(np.ceil(np.max(np.abs(delta), axis=1) / step).astype(np.int64), 1)
+    steps = step_counts("max_step_deg", np.max(np.abs(delta), axis=1), step_deg)
     counts = steps + 1
-    total = int(counts.sum())
-    if total > _MAX_CHECKS:
-        raise ValueError(
-            f"max_step_deg={max_step_deg:g} would test {total:,} configurations "
-            f"(the limit is {_MAX_CHECKS:,}); use a larger max_step_deg"
-        )
     clear = np.ones(len(a), dtype=bool)
     ends = np.cumsum(counts)
     lo = 0
@@ -171,7 +177,7 @@ def segments_clear(
         local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
         t = local / steps[seg]
         pts = a[seg] + t[:, None] * delta[seg]
-        hit = np.asarray(test(pts), dtype=bool)
+        hit = _hits(test, pts)
         bad = np.unique(seg[hit])
         clear[bad] = False
         lo = hi
@@ -193,6 +199,7 @@ def dense_first_collision(
     >>> dense_first_collision(test, [PATH_1.start_q(), PATH_1.goal_q()])
     0
     """
+    function("test", test, "a collision test, configurations (..., d) to bools")
     p = _path(path)
     if len(p) == 1:
         p = np.concatenate([p, p])
@@ -227,6 +234,12 @@ def shortcut(
     ndarray, shape (K, d)
         A subsequence of ``path``: its first and last points and ``K <= M``.
 
+    Raises
+    ------
+    TypeError
+        For a ``first_collision`` that is not callable, or that returns anything but None
+        or an integer (a string is not a verdict: it is refused, not read as "collides").
+
     Examples
     --------
     >>> import functools
@@ -239,12 +252,25 @@ def shortcut(
     (47, 4, True)
     """
     p = _path(path)
+    function("first_collision", first_collision, "a function segment -> int or None")
+
+    def collides_at(segment: NDArray[np.float64]) -> bool:
+        got = first_collision(segment)
+        if got is not None and (
+            isinstance(got, (bool, np.bool_)) or not isinstance(got, (numbers.Integral, np.integer))
+        ):
+            raise TypeError(
+                "first_collision must return None (free) or the int index of the first "
+                f"colliding segment, got {type(got).__name__} {got!r:.60}"
+            )
+        return got is not None
+
     keep = [0]
     i = 0
     last = len(p) - 1
     while i < last:
         j = last
-        while j > i + 1 and first_collision(p[[i, j]]) is not None:
+        while j > i + 1 and collides_at(p[[i, j]]):
             j -= 1
         keep.append(j)
         i = j

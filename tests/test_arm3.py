@@ -141,14 +141,105 @@ def test_resolution_limits():
 def test_bad_arguments_name_themselves():
     with pytest.raises(ValueError, match="l3"):
         Arm3(1, 1, 0)
-    with pytest.raises(ValueError, match="base"):
+    with pytest.raises(TypeError, match="base"):
         Arm3(1, 1, 1, base=(0, "x"))
-    with pytest.raises(ValueError, match="arm"):
+    with pytest.raises(TypeError, match="arm"):
         build_cspace3(Arm(1, 1), ROOM, 10)
-    with pytest.raises(ValueError, match="last axis of 3"):
+    with pytest.raises(ValueError, match=r"q must .*shape \(\.\.\., 3\)"):
         ARM3.forward([0.0, 1.0])
     with pytest.raises(ValueError, match="cubic"):
         CSpace3(np.zeros((3, 3, 4), dtype=bool), np.zeros(3), 120.0, ARM3, ROOM)
+
+
+# Issue 24: before these, each was accepted or answered wrongly (said in each case).
+
+
+def test_a_bool_is_not_a_base_coordinate():
+    with pytest.raises(TypeError, match="base"):  # was Arm3(..., base=(1.0, 0.0))
+        Arm3(1, 1, 1, base=(True, 0))
+    with pytest.raises(ValueError, match="l1"):  # was accepted: squares overflow past 1e154
+        Arm3(1e300, 1, 1)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_non_finite_angle_is_refused_not_a_nan_pose(bad):
+    q = [bad, 0.0, 0.0]
+    with pytest.raises(ValueError, match="q must"):  # was three NaN points
+        ARM3.forward(q)
+    with pytest.raises(ValueError, match="q must"):  # was True: "collides"
+        collides3(ARM3, ROOM, q)
+    cs = build_cspace3(ARM3, ROOM, 30)
+    with pytest.raises(ValueError, match="q must"):  # was the cell (4, 0, 0)
+        cs.cell_of(q)
+
+
+@pytest.mark.parametrize("bad", [None, "0, 0, 0", {"q1": 0}])
+def test_wrong_types_are_type_errors_naming_the_argument(bad):
+    with pytest.raises(TypeError, match="q must"):
+        ARM3.forward(bad)
+    with pytest.raises(TypeError, match="arm must"):  # was ValueError
+        collides3(bad, ROOM, [0, 0, 0])
+    with pytest.raises(TypeError, match="workspace must"):
+        collides3(ARM3, bad, [0, 0, 0])
+    with pytest.raises(TypeError, match="workspace must"):
+        build_cspace3(ARM3, bad, 30)
+
+
+def test_cells_are_integers_never_truncated():
+    cs = build_cspace3(ARM3, ROOM, 30)
+    with pytest.raises(TypeError, match="cells"):  # was the cell (0, 1, 2) of (0.9, 1.5, 2.2)
+        cs.q_of([0.9, 1.5, 2.2])
+    with pytest.raises(ValueError, match="cells"):
+        cs.q_of([0, 1])
+    assert cs.q_of([1, 2, 3]).tolist() == [cs.angles[1], cs.angles[2], cs.angles[3]]
+
+
+def _make_writeable(a: np.ndarray) -> None:
+    """Every way back to writing, short of copying: the flag, setflags, and via the base."""
+    for owner in (a, a.base):
+        if owner is None or not isinstance(owner, np.ndarray):
+            continue
+        for attempt in (
+            lambda o=owner: setattr(o.flags, "writeable", True),
+            lambda o=owner: np.ndarray.setflags(o, write=True),
+        ):
+            with pytest.raises(ValueError):
+                attempt()
+    with pytest.raises(ValueError):
+        a[...] = 9
+
+
+def test_shared_arrays_are_read_only_for_good():
+    start, goal = START3.copy(), GOAL3.copy()
+    for shared in (START3, GOAL3):  # START3.flags.writeable = True used to work
+        _make_writeable(shared)
+    np.testing.assert_array_equal(START3, start)
+    np.testing.assert_array_equal(GOAL3, goal)
+    # the course task is what its docstring says, whatever a notebook tried above
+    assert ARM3.forward(START3)[-1] == pytest.approx([20, 70])
+    cs = build_cspace3(ARM3, ROOM, 30)
+    for shared in (cs.occupied, cs.angles):  # both could be made writeable
+        _make_writeable(shared)
+    given = np.zeros((3, 3, 3), dtype=bool)
+    made = CSpace3(given, np.arange(3) * (2 * np.pi / 3), 120.0, ARM3, ROOM)
+    given[0, 0, 0] = True  # the caller's array is copied, not shared
+    assert not made.occupied[0, 0, 0]
+    _make_writeable(made.occupied)
+
+
+def test_cspace3_checks_its_fields():
+    occ = np.zeros((3, 3, 3), dtype=bool)
+    angles = np.arange(3) * (2 * np.pi / 3)
+    with pytest.raises(TypeError, match="occupied"):
+        CSpace3(occ.astype(int), angles, 120.0, ARM3, ROOM)
+    with pytest.raises(ValueError, match="angles"):
+        CSpace3(occ, angles[:2], 120.0, ARM3, ROOM)
+    with pytest.raises(ValueError, match="angles"):
+        CSpace3(occ, [0, np.nan, 1], 120.0, ARM3, ROOM)
+    with pytest.raises(ValueError, match="resolution_deg"):
+        CSpace3(occ, angles, np.nan, ARM3, ROOM)
+    with pytest.raises(TypeError, match="arm"):
+        CSpace3(occ, angles, 120.0, Arm(1, 1), ROOM)
 
 
 def test_course_task_is_free_on_the_course_base_and_needs_planning():

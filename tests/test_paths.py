@@ -61,8 +61,12 @@ def test_tip_travel_two_and_three_links():
     assert tip_travel(ARM3, path3) == pytest.approx(
         sum(math.dist(p, q) for p, q in zip(tips3, tips3[1:]))
     )
-    with pytest.raises(ValueError, match="arm"):
+    with pytest.raises(TypeError, match="arm"):
         tip_travel("arm", path)
+    with pytest.raises(ValueError, match="path"):  # a third column was ignored
+        tip_travel(s.arm, np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="path"):
+        tip_travel(ARM3, np.zeros((3, 2)))
 
 
 def random_paths(rng, count):
@@ -174,3 +178,97 @@ def test_shortcut_properties_for_any_recheck(m, seed, p_free):
         assert b == a + 1 or free_pairs[(a, b)]
         assert all(not free_pairs.get((a, c), False) for c in range(b + 1, m))
     assert joint_length(out) <= joint_length(path) + 1e-9
+
+
+# Issue 24: each of these was accepted or answered wrongly before (said in each case).
+
+S, G = scenarios.PATH_1.start_q(), scenarios.PATH_1.goal_q()
+
+
+@pytest.mark.parametrize("step", [1e-20, 1e-300, 5e-324])
+def test_a_tiny_step_is_refused_never_a_colliding_segment_reported_clear(step):
+    test = collision_test(scenarios.PATH_1.arm, scenarios.PATH_1.workspace)
+    assert not segments_clear(test, [S], [G])[0]  # the straight line crosses the disc
+    with pytest.raises(ValueError, match="max_step_deg.*would test"):  # was [True]
+        segments_clear(test, [S], [G], max_step_deg=step)
+    with pytest.raises(ValueError, match="max_step_deg.*would test"):
+        dense_first_collision(test, [S, G], max_step_deg=step)
+
+
+def test_every_dense_check_counts_steps_by_one_rule():
+    # the two-link first_collision and the any-arm checks refuse the same request in the
+    # same words: one shared step-count rule, not three copies of it
+    arm, ws = scenarios.PATH_1.arm, scenarios.PATH_1.workspace
+    test = collision_test(arm, ws)
+    messages = []
+    for call in (
+        lambda: first_collision(arm, ws, [S, G], max_step_deg=1e-6),
+        lambda: dense_first_collision(test, [S, G], max_step_deg=1e-6),
+        lambda: segments_clear(test, [S], [G], max_step_deg=1e-6),
+    ):
+        with pytest.raises(ValueError, match="would test") as info:
+            call()
+        messages.append(str(info.value))
+    assert len(set(messages)) == 1
+
+
+def test_a_roadmap_with_a_tiny_step_is_refused_not_built_through_the_disc():
+    from course_lib.roadmap import build_roadmap
+
+    test = collision_test(scenarios.PATH_1.arm, scenarios.PATH_1.workspace)
+    with pytest.raises(ValueError, match="max_step_deg"):  # was 49 colliding edges
+        build_roadmap(test, 2, samples=30, k=4, max_step_deg=1e-20)
+
+
+def test_the_two_link_test_refuses_a_third_column_and_a_single_one():
+    test = collision_test(scenarios.PATH_1.arm, scenarios.WORKSPACE)
+    with pytest.raises(ValueError, match="q must"):  # was read as (alpha, beta)
+        test(np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="q must"):  # was an IndexError
+        test(np.zeros((1, 1)))
+    with pytest.raises(ValueError, match="q must"):
+        test([np.nan, 0.0])
+    three = collision_test(ARM3, scenarios.WORKSPACE)
+    with pytest.raises(ValueError, match="q must"):
+        three(np.zeros((2, 2)))
+
+
+@pytest.mark.parametrize("bad", [None, "arm", 3.0, np.zeros(2)])
+def test_wrong_types_are_type_errors_naming_the_argument(bad):
+    with pytest.raises(TypeError, match="arm must"):  # was ValueError
+        collision_test(bad, scenarios.WORKSPACE)
+    with pytest.raises(TypeError, match="workspace must"):
+        collision_test(ARM3, bad)
+    with pytest.raises(TypeError, match="test must"):  # was "'NoneType' object is not callable"
+        segments_clear(bad, [S], [G])
+    with pytest.raises(TypeError, match="test must"):
+        dense_first_collision(bad, [S, G])
+    with pytest.raises(TypeError, match="first_collision must"):
+        shortcut([S, G], bad)
+
+
+@pytest.mark.parametrize("bad", [None, "0 1", {"a": 1}, [[0, "x"]]])
+def test_a_path_that_is_not_numbers_is_a_type_error(bad):
+    with pytest.raises(TypeError, match="path must"):  # joint_length(None) was a ValueError
+        joint_length(bad)
+
+
+@pytest.mark.parametrize("bad", [[[np.nan, 0]], [[0, np.inf]], np.zeros((0, 2)), [1.0, 2.0]])
+def test_a_path_that_is_not_finite_or_not_m_by_d_is_a_value_error(bad):
+    with pytest.raises(ValueError, match="path must"):
+        joint_length(bad)
+
+
+@pytest.mark.parametrize("verdict", ["x", 1.0, True, [0], np.zeros(1)])
+def test_shortcut_refuses_a_recheck_that_does_not_answer(verdict):
+    path = np.column_stack([np.arange(5.0), np.zeros(5)])
+    with pytest.raises(TypeError, match="first_collision must"):  # "x" returned the path
+        shortcut(path, lambda seg: verdict)
+
+
+@pytest.mark.parametrize(
+    "answer", [lambda q: "x", lambda q: None, lambda q: np.zeros(3, dtype=bool), lambda q: 1.5]
+)
+def test_segments_clear_refuses_a_test_that_does_not_answer(answer):
+    with pytest.raises(TypeError, match="test must"):
+        segments_clear(answer, [S], [G])
