@@ -427,7 +427,10 @@ _TMP_MARK = ".course-release-incomplete"
 
 
 def _scratch(out: Path) -> Path:
-    """A fresh, private temporary folder beside ``out`` (inside it on another file system).
+    """A fresh, private temporary folder beside ``out``.
+
+    It is made inside ``out`` instead when ``out`` is a mount point (a rename works only
+    within one file system) or when the folder above ``out`` may not be written to.
 
     Leftovers of a killed earlier run, beside ``out`` or inside it (recognised by their name
     and marker file), are removed first.
@@ -436,16 +439,25 @@ def _scratch(out: Path) -> Path:
     while not parent.is_dir() and parent != parent.parent:  # OUT's folder may not exist yet
         parent = parent.parent
     prefix = f".{out.name}.course-release-"
-    leftovers = [e for e in parent.iterdir() if e.name.startswith(prefix)]
-    if out.is_dir():
-        leftovers += [e for e in out.iterdir() if e.name.startswith(".course-release-")]
+    leftovers = []
+    for folder, start in ((parent, prefix), (out, ".course-release-")):
+        try:
+            leftovers += [e for e in folder.iterdir() if e.name.startswith(start)]
+        except OSError:  # OUT not made yet, or a folder we may not list
+            pass
     for old in leftovers:
         if old.is_dir() and not old.is_symlink() and (old / _TMP_MARK).is_file():
             shutil.rmtree(old, ignore_errors=True)
-    where = parent
     if out.is_dir() and os.stat(out).st_dev != os.stat(parent).st_dev:
-        where, prefix = out, ".course-release-"  # a mount point: rename only works inside
-    tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=where))  # private (0700) until published
+        tmp = Path(tempfile.mkdtemp(prefix=".course-release-", dir=out))  # a mount point
+    else:
+        try:  # private (0700) until published
+            tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
+        except PermissionError:
+            if not out.is_dir():
+                raise
+            # OUT's folder is not ours to write in, OUT is: the same file system, inside it
+            tmp = Path(tempfile.mkdtemp(prefix=".course-release-", dir=out))
     try:
         (tmp / _TMP_MARK).write_text("an unfinished course-release; safe to delete\n")
     except BaseException:
@@ -705,7 +717,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         listed = "\n  ".join(links)
         return _error(
             f"{len(links)} folder(s) in OUT_DIR are links; the student versions are written "
-            "into real folders only, never through a link to somewhere else, so nothing was "
+            "into real folders only, never through a link, so nothing was "
             f"written (not even with --force). Remove the links (the folders will be made):"
             f"\n  {listed}"
         )

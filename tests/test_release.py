@@ -14,6 +14,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import nbformat
@@ -1126,3 +1127,21 @@ def test_the_folders_made_for_a_new_out_go_when_its_rename_fails(
     assert main([str(course), str(tmp_path / "term" / "week1" / "student")]) == 1
     assert "Invalid cross-device link" in capsys.readouterr().err
     assert snapshot(tmp_path) == before  # no term/, no term/week1/, no temporary folder
+
+
+def test_out_in_a_folder_that_is_not_ours_to_write_in_still_works(
+    course, tmp_path, monkeypatch, capsys
+):
+    out = tmp_path / "student"
+    out.mkdir()  # e.g. /srv/course/student: the instructor's, in a folder that is not
+    real = tempfile.mkdtemp
+
+    def mkdtemp(*args, dir=None, **kwargs):  # noqa: A002 - tempfile's own name
+        if Path(dir) == tmp_path:
+            raise PermissionError(13, "Permission denied", str(dir))
+        return real(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "mkdtemp", mkdtemp)
+    assert main([str(course), str(out)]) == 0, capsys.readouterr().err
+    written = sorted(p.relative_to(out).as_posix() for p in out.rglob("*"))
+    assert written == ["01_fixture.ipynb", "part2", "part2/02_fixture.ipynb"]  # no leftover
