@@ -12,11 +12,18 @@ edge is the short-way segment that :func:`course_lib.wavefront.first_collision` 
 
 Works for any number of joints: pass the arm's collision test
 (:func:`course_lib.paths.collision_test`) and the number of joints.
+
+Rebuilding with another ``k``, ``radius_deg`` or ``samples`` (an explorer's sliders) need
+not test again what was tested: ``build_roadmap(..., reuse=rm)`` takes ``rm``'s nodes (same
+samples and seed) and the verdicts of every edge tested between nodes the two share, and
+tests only candidate edges never tested; the roadmap is the one a fresh build gives. The
+candidate edges' arrays are estimated before anything is sampled, and a build they would
+not fit is refused through the memory budget (:func:`course_lib.set_memory_budget`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -24,7 +31,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from scipy.spatial import cKDTree
 
-from ._validate import integer, number
+from ._validate import check_memory, finite_array, integer, number, readonly
 from .paths import CollisionTest, segments_clear
 from .result import PlanResult
 
@@ -34,6 +41,16 @@ TWO_PI = 2.0 * np.pi
 
 # at most this many random draws per requested node, so a nearly full C-space still ends
 _DRAWS_PER_NODE = 200
+
+# peak bytes per candidate slot (a node and one of its k + 1 nearest) while the candidate
+# edges are found and tested: the neighbour query's distances and indices, the pairs, their
+# sort and codes, and the segments' ends and steps (8 bytes a joint, 3 arrays); measured
+# with tracemalloc at 2, 3 and 6 joints (107, 124, 233 bytes), rounded up
+_PAIR_BYTES = 128
+_PAIR_BYTES_PER_JOINT = 24
+# and, whatever the size, the dense check's blocks of configurations and the collision test
+# on one block (11 MiB measured for the two- and the three-link test)
+_BLOCK_BYTES = 16 * 2**20
 
 
 def _wrapped_distance(a: NDArray, b: NDArray) -> NDArray:
@@ -62,6 +79,9 @@ class Roadmap:
         Random configurations drawn to find the nodes.
     edges_tested : int
         Candidate edges checked (kept or not).
+    samples, seed : int or None
+        The arguments of :func:`build_roadmap` that drew the nodes (None for a roadmap
+        made by hand): with both equal, ``build_roadmap(..., reuse=...)`` takes the nodes.
     """
 
     nodes: NDArray[np.float64]
@@ -72,14 +92,21 @@ class Roadmap:
     max_step_deg: float
     draws: int
     edges_tested: int
+    samples: int | None = None
+    seed: int | None = None
+    # every pair tested for these nodes so far (codes a * N + b, sorted) and its verdict
+    _tested: tuple[NDArray[np.int64], NDArray[np.bool_]] = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
-        for name in ("nodes", "edges"):
-            arr = np.array(getattr(self, name))
-            arr.flags.writeable = False
-            object.__setattr__(self, name, arr)
+        # read-only for good: the memory is immutable bytes, the flag cannot be set back
+        object.__setattr__(self, "nodes", readonly(np.asarray(self.nodes, dtype=float)))
+        object.__setattr__(self, "edges", readonly(np.asarray(self.edges, dtype=np.intp)))
         tree = cKDTree(self.nodes, boxsize=TWO_PI) if len(self.nodes) else None
         object.__setattr__(self, "_tree", tree)
+        codes = np.zeros(0, dtype=np.int64)
+        object.__setattr__(self, "_tested", (codes, np.zeros(0, dtype=bool)))
 
     @property
     def ndim(self) -> int:
@@ -128,14 +155,17 @@ class Roadmap:
 
         Raises
         ------
+        TypeError
+            If ``start`` or ``goal`` is not numbers (None, a string, ...).
         ValueError
-            If ``start`` or ``goal`` is not one configuration of this arm, or collides.
+            If ``start`` or ``goal`` is not one finite configuration of this arm, or collides.
         """
         qs = []
         for name, q in (("start", start), ("goal", goal)):
-            q = np.mod(np.asarray(q, dtype=float), TWO_PI)
-            if q.shape != (self.ndim,) or not np.all(np.isfinite(q)):
-                raise ValueError(f"{name} must be one finite configuration of {self.ndim} angles")
+            what = f"one finite configuration of {self.ndim} angles (radians)"
+            q = np.mod(finite_array(name, q, what), TWO_PI)
+            if q.shape != (self.ndim,):
+                raise ValueError(f"{name} must be {what}, got shape {q.shape}")
             if bool(np.asarray(self.test(q[None, :]))[0]):
                 raise ValueError(f"{name} {np.degrees(q).round(1).tolist()} deg is in collision")
             qs.append(q)
@@ -160,6 +190,77 @@ class Roadmap:
         return PlanResult("reached", path, len(path) - 1)
 
 
+def _candidates(tree: cKDTree, n: int, k: int, radius: float) -> NDArray[np.intp]:
+    """The candidate edges: each node with its ``k`` nearest within ``radius``, as sorted
+    unique pairs ``(a, b)``, ``a < b``."""
+    nodes = tree.data
+    kk = min(k + 1, n)
+    dist, idx = tree.query(nodes, k=kk, distance_upper_bound=radius)
+    a = np.repeat(np.arange(n), kk)
+    b = idx.ravel()
+    ok = np.isfinite(dist.ravel()) & (b != a)
+    return np.unique(np.sort(np.stack([a[ok], b[ok]], axis=-1), axis=1), axis=0)
+
+
+def _sample(
+    test: CollisionTest, ndim: int, samples: int, seed: int
+) -> tuple[NDArray[np.float64], int]:
+    """``samples`` free configurations (fewer if the draws run out) and the draws made."""
+    rng = np.random.default_rng(seed)
+    found: list[NDArray] = []
+    have = draws = 0
+    batch = max(64, 2 * samples)
+    while have < samples and draws < _DRAWS_PER_NODE * samples:
+        q = np.mod(rng.random((batch, ndim)) * TWO_PI, TWO_PI)
+        draws += batch
+        hit = np.asarray(test(q))
+        if hit.shape != (batch,) or hit.dtype.kind not in "bui":
+            raise TypeError(
+                f"test must return one bool per configuration, shape ({batch},) for "
+                f"configurations of shape {q.shape}, got {type(hit).__name__} of dtype "
+                f"{hit.dtype} and shape {hit.shape}"
+            )
+        free = q[~hit.astype(bool)]
+        found.append(free[: samples - have])
+        have += len(found[-1])
+    nodes = np.concatenate(found) if found else np.zeros((0, ndim))
+    return nodes, draws
+
+
+def _reusable(reuse: object, test: CollisionTest, ndim: int, max_step_deg: float) -> Roadmap:
+    """``reuse`` if its edge verdicts hold for this build: the same test, joints and step."""
+    if not isinstance(reuse, Roadmap):
+        raise TypeError(f"reuse must be a Roadmap or None, got {type(reuse).__name__}")
+    for name, have, want in (
+        ("test", reuse.test, test),
+        ("ndim", reuse.ndim, ndim),
+        ("max_step_deg", reuse.max_step_deg, max_step_deg),
+    ):
+        if not (have is want if name == "test" else have == want):
+            raise ValueError(
+                "reuse must be a roadmap built with the same test (the same object), ndim and "
+                f"max_step_deg; its {name} is {have!r:.60}, this build's {want!r:.60}"
+            )
+    return reuse
+
+
+def _known_verdicts(
+    reuse: Roadmap, nodes: NDArray[np.float64]
+) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
+    """The edge verdicts of ``reuse`` that hold for ``nodes``: those between nodes of the
+    longest common prefix of both node lists (a verdict depends only on the two ends), as
+    sorted codes ``a * len(nodes) + b``."""
+    old = reuse.nodes
+    n, m = len(nodes), min(len(nodes), len(old))
+    same = np.all(nodes[:m] == old[:m], axis=1)
+    m = int(np.argmin(same)) if not same.all() else m
+    codes, verdicts = reuse._tested
+    a, b = np.divmod(codes, max(len(old), 1))
+    keep = b < m  # a < b
+    # (a, b) order is the codes' order for any node count: still sorted
+    return a[keep] * n + b[keep], verdicts[keep]
+
+
 def build_roadmap(
     test: CollisionTest,
     ndim: int,
@@ -169,6 +270,7 @@ def build_roadmap(
     radius_deg: float = 60.0,
     seed: int = 0,
     max_step_deg: float = 0.25,
+    reuse: Roadmap | None = None,
 ) -> Roadmap:
     """Sample a probabilistic roadmap of ``samples`` free configurations.
 
@@ -189,10 +291,30 @@ def build_roadmap(
         Seed of ``numpy.random.default_rng``: the same seed gives the same roadmap.
     max_step_deg : float
         Spacing of the dense edge check, degrees (as ``first_collision``).
+    reuse : Roadmap, optional
+        A roadmap built with the same ``test`` (the same object), ``ndim`` and
+        ``max_step_deg``, any ``k`` and ``radius_deg``: with the same ``samples`` and
+        ``seed`` its nodes are taken as they are, without sampling; and no candidate edge
+        between nodes it shares with this build (the nodes are the first free draws of the
+        seed's stream, so another ``samples`` shares all of the smaller set) is tested
+        again, its verdict is reused. The result is the roadmap a build without ``reuse``
+        gives; it carries every verdict so far, so a chain of rebuilds tests each edge once.
 
     Returns
     -------
     Roadmap
+
+    Raises
+    ------
+    TypeError
+        For an argument of the wrong type (a ``test`` that is not callable or does not
+        return one bool per configuration, a float ``samples``, ...).
+    ValueError
+        For a value out of range, or a ``reuse`` built with another test, ``ndim`` or
+        ``max_step_deg``.
+    MemoryBudgetError
+        Before anything is sampled, when the candidate edges' arrays (``samples`` nodes
+        times ``k + 1`` neighbours) would need more than the memory budget.
 
     Examples
     --------
@@ -208,40 +330,58 @@ def build_roadmap(
     >>> from course_lib.wavefront import first_collision
     >>> first_collision(PATH_1.arm, PATH_1.workspace, r.path) is None
     True
+    >>> fewer = build_roadmap(test, 2, samples=200, seed=1, k=5, reuse=rm)  # no edge tested
+    >>> len(fewer.edges) < len(rm.edges)
+    True
     """
     if not callable(test):
-        raise TypeError(f"test must be a collision test (a function of q), got {test!r}")
+        raise TypeError(f"test must be a collision test (a function of q), got {test!r:.80}")
     ndim = integer("ndim", ndim, low=1, high=6)
     samples = integer("samples", samples, low=1, high=100_000)
     k = integer("k", k, low=1, high=100)
     seed = integer("seed", seed, low=0)
-    radius = np.radians(number("radius_deg", radius_deg, low=0, strict=True, unit="degrees"))
-    number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
-    rng = np.random.default_rng(int(seed))
-    found: list[NDArray] = []
-    have = draws = 0
-    batch = max(64, 2 * int(samples))
-    while have < samples and draws < _DRAWS_PER_NODE * samples:
-        q = np.mod(rng.random((batch, int(ndim))) * TWO_PI, TWO_PI)
-        draws += batch
-        free = q[~np.asarray(test(q), dtype=bool)]
-        found.append(free[: samples - have])
-        have += len(found[-1])
-    nodes = np.concatenate(found) if found else np.zeros((0, int(ndim)))
+    radius = float(np.radians(number("radius_deg", radius_deg, low=0, strict=True, unit="degrees")))
+    max_step_deg = number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
+    check_memory(
+        f"the roadmap's candidate edges ({samples:,} nodes x {k + 1} neighbours, {ndim} joints)",
+        _BLOCK_BYTES + samples * (k + 1) * (_PAIR_BYTES + _PAIR_BYTES_PER_JOINT * ndim),
+    )
+    known, verdicts = np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool)
+    if reuse is not None:
+        reuse = _reusable(reuse, test, ndim, max_step_deg)
+    if reuse is not None and (reuse.samples, reuse.seed) == (samples, seed):
+        nodes, draws = reuse.nodes, reuse.draws  # the same draws: the same nodes
+        known, verdicts = reuse._tested
+    else:
+        nodes, draws = _sample(test, ndim, samples, seed)
+        if reuse is not None:
+            known, verdicts = _known_verdicts(reuse, nodes)
+    n = len(nodes)
     edges = np.zeros((0, 2), dtype=np.intp)
-    tested = 0
-    if len(nodes) > 1:
-        tree = cKDTree(nodes, boxsize=TWO_PI)
-        kk = min(int(k) + 1, len(nodes))
-        dist, idx = tree.query(nodes, k=kk, distance_upper_bound=radius)
-        a = np.repeat(np.arange(len(nodes)), kk)
-        b = idx.ravel()
-        ok = np.isfinite(dist.ravel()) & (b != a)
-        pairs = np.unique(np.sort(np.stack([a[ok], b[ok]], axis=-1), axis=1), axis=0)
-        tested = len(pairs)
-        if tested:
-            clear = segments_clear(
-                test, nodes[pairs[:, 0]], nodes[pairs[:, 1]], max_step_deg=max_step_deg
-            )
-            edges = pairs[clear].astype(np.intp)
-    return Roadmap(nodes, edges, test, int(k), float(radius), float(max_step_deg), draws, tested)
+    pairs = edges
+    if n > 1:
+        pairs = _candidates(cKDTree(nodes, boxsize=TWO_PI), n, k, radius)
+    codes = pairs[:, 0].astype(np.int64) * n + pairs[:, 1]
+    at = np.searchsorted(known, codes)
+    seen = at < len(known)
+    seen[seen] = known[at[seen]] == codes[seen]
+    clear = np.zeros(len(pairs), dtype=bool)
+    clear[seen] = verdicts[at[seen]]
+    new = ~seen
+    if new.any():
+        fresh = pairs[new]
+        clear[new] = segments_clear(
+            test, nodes[fresh[:, 0]], nodes[fresh[:, 1]], max_step_deg=max_step_deg
+        )
+        # codes are unique and disjoint from ``known``: a merge keeps them sorted
+        known = np.concatenate([known, codes[new]])
+        verdicts = np.concatenate([verdicts, clear[new]])
+        order = np.argsort(known, kind="stable")
+        known, verdicts = known[order], verdicts[order]
+    if len(pairs):
+        edges = pairs[clear].astype(np.intp)
+    rm = Roadmap(
+        nodes, edges, test, k, radius, max_step_deg, draws, len(pairs), samples=samples, seed=seed
+    )
+    object.__setattr__(rm, "_tested", (readonly(known), readonly(verdicts)))
+    return rm

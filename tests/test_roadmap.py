@@ -141,3 +141,160 @@ def test_segments_clear_is_what_the_roadmap_uses():
     test = collision_test(s.arm, s.workspace)
     rm = build_roadmap(test, 2, samples=80, seed=3)
     assert segments_clear(test, rm.nodes[rm.edges[:, 0]], rm.nodes[rm.edges[:, 1]]).all()
+
+
+# ------------------------------------------------------------------ reuse of nodes and edges
+def _old_build(test, ndim, *, samples, k, radius_deg, seed, max_step_deg=0.25):
+    """The build as it was before ``reuse``: sample, every candidate tested, nothing kept.
+    Written out here so that the library's result is compared with it, not with itself."""
+    rng = np.random.default_rng(seed)
+    found, have, draws = [], 0, 0
+    batch = max(64, 2 * samples)
+    while have < samples and draws < 200 * samples:
+        q = np.mod(rng.random((batch, ndim)) * TWO_PI, TWO_PI)
+        draws += batch
+        free = q[~np.asarray(test(q), dtype=bool)]
+        found.append(free[: samples - have])
+        have += len(found[-1])
+    nodes = np.concatenate(found)
+    dist = torus(nodes[:, None, :], nodes[None, :, :])
+    pairs = set()
+    for i in range(len(nodes)):
+        order = [j for j in np.argsort(dist[i], kind="stable") if j != i][:k]
+        pairs |= {(min(i, j), max(i, j)) for j in order if dist[i, j] <= math.radians(radius_deg)}
+    pairs = np.array(sorted(pairs))
+    clear = segments_clear(test, nodes[pairs[:, 0]], nodes[pairs[:, 1]], max_step_deg=max_step_deg)
+    return nodes, pairs[clear], draws, len(pairs)
+
+
+class _Counting:
+    """A collision test that counts the configurations it was asked about."""
+
+    def __init__(self, test):
+        self.test, self.calls = test, 0
+
+    def __call__(self, q):
+        self.calls += int(np.prod(np.shape(q)[:-1]))
+        return self.test(q)
+
+
+def test_reuse_gives_the_old_builds_roadmap_and_tests_only_new_edges():
+    s = scenarios.PATH_1
+    test = _Counting(collision_test(s.arm, s.workspace))
+    steps = [  # as the explorer's sliders go: k, radius, samples, and back
+        dict(samples=120, k=10, radius_deg=60),
+        dict(samples=120, k=5, radius_deg=60),
+        dict(samples=120, k=5, radius_deg=30),
+        dict(samples=120, k=10, radius_deg=60),
+        dict(samples=120, k=11, radius_deg=60),
+        dict(samples=130, k=11, radius_deg=60),
+        dict(samples=110, k=11, radius_deg=60),
+        dict(samples=110, k=11, radius_deg=65),
+    ]
+    rm = None
+    for i, kw in enumerate(steps):
+        test.calls = 0
+        rm = build_roadmap(test, 2, seed=2, reuse=rm, **kw)
+        calls = test.calls
+        nodes, edges, draws, tested = _old_build(test.test, 2, seed=2, **kw)
+        np.testing.assert_array_equal(rm.nodes, nodes)
+        np.testing.assert_array_equal(rm.edges, edges)
+        assert (rm.draws, rm.edges_tested) == (draws, tested)
+        test.calls = 0
+        build_roadmap(test, 2, seed=2, **kw)
+        fresh = test.calls
+        if i in (1, 2, 3):  # fewer neighbours, a shorter radius, then back: nothing tested
+            assert calls == 0, kw
+        elif i:  # one more neighbour, more or fewer samples, a longer radius: a few edges
+            assert rm.draws <= calls < fresh / 3, (kw, calls, fresh)
+
+
+def test_reuse_refuses_a_roadmap_of_another_test_or_step():
+    s = scenarios.PATH_1
+    test = collision_test(s.arm, s.workspace)
+    rm = build_roadmap(test, 2, samples=30)
+    with pytest.raises(ValueError, match="reuse.*test"):
+        build_roadmap(collision_test(s.arm, s.workspace), 2, samples=30, reuse=rm)
+    with pytest.raises(ValueError, match="reuse.*max_step_deg"):
+        build_roadmap(test, 2, samples=30, max_step_deg=0.5, reuse=rm)
+    with pytest.raises(TypeError, match="reuse"):
+        build_roadmap(test, 2, samples=30, reuse="rm")
+    other_seed = build_roadmap(test, 2, samples=30, seed=1, reuse=rm)  # nothing shared
+    np.testing.assert_array_equal(
+        other_seed.edges, build_roadmap(test, 2, samples=30, seed=1).edges
+    )
+
+
+# ------------------------------------------------------------------ issue 24: bad input, memory
+def test_nodes_and_edges_stay_read_only_for_good():
+    free = lambda q: np.zeros(np.shape(q)[:-1], dtype=bool)  # noqa: E731
+    rm = build_roadmap(free, 2, samples=20)
+    for arr in (rm.nodes, rm.edges):
+        with pytest.raises(ValueError):
+            arr.flags.writeable = True
+        with pytest.raises(ValueError):
+            arr[0] = 0
+
+
+def test_a_roadmap_too_large_for_the_memory_budget_is_refused_before_sampling():
+    from course_lib._validate import MemoryBudgetError
+
+    def never(q):
+        raise AssertionError("sampled before refusing")
+
+    with pytest.raises(MemoryBudgetError, match="candidate edges"):
+        build_roadmap(never, 3, samples=100_000, k=50)
+
+
+def test_the_memory_estimate_covers_what_a_build_allocates():
+    import tracemalloc
+
+    from course_lib import roadmap as R
+    from course_lib._validate import MemoryBudgetError, set_memory_budget
+
+    free = lambda q: np.zeros(np.shape(q)[:-1], dtype=bool)  # noqa: E731 - every edge kept
+    arm3_test = collision_test(ARM3, scenarios.WORKSPACE)
+    for test, n, k, d in [
+        (free, 4000, 20, 2),
+        (free, 3000, 30, 3),
+        (free, 1000, 40, 6),
+        (arm3_test, 300, 10, 3),
+    ]:
+        tracemalloc.start()
+        try:
+            step = 90 if test is free else 0.25  # the real test: a real dense check
+            build_roadmap(
+                test, d, samples=n, k=k, radius_deg=400 if test is free else 60, max_step_deg=step
+            )
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        estimate = R._BLOCK_BYTES + n * (k + 1) * (R._PAIR_BYTES + R._PAIR_BYTES_PER_JOINT * d)
+        assert peak <= estimate, (n, k, d, peak, estimate)
+    old = set_memory_budget(20)  # 20 MiB: 4000 nodes x 21 neighbours need 30
+    try:
+        with pytest.raises(MemoryBudgetError):
+            build_roadmap(free, 2, samples=4000, k=20)
+    finally:
+        set_memory_budget(old)
+
+
+def test_wrong_types_name_the_argument():
+    s = scenarios.PATH_1
+    test = collision_test(s.arm, s.workspace)
+    rm = build_roadmap(test, 2, samples=20)
+    for bad in (None, "abc", [None, None]):
+        with pytest.raises(TypeError, match="start"):
+            rm.query(bad, s.goal_q())
+        with pytest.raises(TypeError, match="goal"):
+            rm.query(s.start_q(), bad)
+    with pytest.raises(ValueError, match="start"):
+        rm.query([math.nan, 0.0], s.goal_q())
+    with pytest.raises(TypeError, match="radius_deg"):
+        build_roadmap(test, 2, radius_deg="60")
+    with pytest.raises(TypeError, match="seed"):
+        build_roadmap(test, 2, seed=1.5)
+    with pytest.raises(TypeError, match="test"):
+        build_roadmap(lambda q: "no", 2, samples=10)  # not one bool per configuration
+    with pytest.raises(TypeError, match="test"):
+        build_roadmap(lambda q: np.zeros(3, dtype=bool), 2, samples=10)
