@@ -988,3 +988,53 @@ def test_field_surface_mesh_draws_what_plot_surface_draws():
     differ = np.abs(ours[box] - theirs[box]).max(-1) > 8
     assert surface.sum() > 20_000
     assert differ.sum() < 0.15 * surface.sum()
+
+
+# ------------------------------------------------ issue 24: calls from code name the control
+@pytest.mark.parametrize(
+    ("values", "error", "words"),
+    [
+        ({"unknown": 1}, TypeError, "'unknown' is not a control"),
+        ({"alpha_deg": None}, TypeError, "alpha_deg must be a number"),
+        ({"l1": "abc"}, TypeError, "l1 must be a number"),
+        ({"l1": True}, TypeError, "l1 must be a number"),
+        ({"tip_elbow": "sideways"}, ValueError, "tip_elbow must be one of"),
+        ({"tip_elbow": 1}, TypeError, "tip_elbow must be one of"),
+    ],
+)
+def test_set_values_refuses_a_bad_call_naming_the_control_and_changes_nothing(values, error, words):
+    w = widgets.arm_explorer()
+    before = {name: c.value for name, c in w.controls.items()}
+    message = w.message
+    with pytest.raises(error, match=words):
+        w.set_values(beta_deg=120.0, **values)  # the good value is not set either
+    assert {name: c.value for name, c in w.controls.items()} == before
+    assert w.message == message and w.ok
+
+
+def test_set_values_of_the_right_kind_clip_or_go_to_the_status_line():
+    w = widgets.arm_explorer()
+    w.set_values(alpha_deg=400, beta_deg=np.float32(-5))  # ints and numpy floats are numbers
+    assert (w.value("alpha_deg"), w.value("beta_deg")) == (360.0, 0.0)  # clipped, as a slider
+    w.set_values(alpha_deg=float("nan"))  # no answer: said on the status line, not raised
+    _problem(w, "not a number")
+    w.set_values(alpha_deg=90.0)
+    _healthy(w)
+    c = widgets.cspace_explorer()
+    c.set_values(resolution_deg=4)  # an int for a dropdown of floats
+    assert c.value("resolution_deg") == 4.0
+    with pytest.raises(ValueError, match="resolution_deg"):
+        c.set_values(resolution_deg=3)
+    p = widgets.wavefront_explorer()
+    with pytest.raises(TypeError, match="wrap must be True or False"):
+        p.set_values(wrap="no")
+
+
+@pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
+def test_a_builder_refuses_an_argument_of_the_wrong_type_naming_it(build):
+    name = "arm" if build is widgets.arm_explorer else "scenario"
+    with pytest.raises(TypeError, match=name):
+        build("x")
+    if build is widgets.arm_explorer:
+        with pytest.raises(TypeError, match="workspace"):
+            build(workspace="x")

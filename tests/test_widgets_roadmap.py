@@ -50,3 +50,55 @@ def test_every_set_up_and_the_shortcut_toggle():
     long = w.message
     w.controls["shorten"].value = False
     assert w.ok and w.message != long
+
+
+def test_builder_arguments_are_checked_naming_them():
+    import math
+
+    import pytest
+
+    for kwargs, error, name in [
+        ({"radius_deg": math.nan}, ValueError, "radius_deg"),
+        ({"radius_deg": 1000}, ValueError, "radius_deg"),
+        ({"samples": 100.5}, TypeError, "samples"),
+        ({"samples": 5}, ValueError, "samples"),
+        ({"k": "3"}, TypeError, "k"),
+        ({"seed": -1}, ValueError, "seed"),
+        ({"setup": 3}, TypeError, "setup"),
+        ({"setup": "PATH_9"}, ValueError, "setup"),
+    ]:
+        with pytest.raises(error, match=name):
+            roadmap_explorer(**kwargs)
+    assert roadmap_explorer(radius_deg=62.4).value("radius_deg") == 62  # the slider's unit
+    w = roadmap_explorer(samples=60)
+    with pytest.raises(TypeError, match="samples must be a whole number"):
+        w.set_values(samples=70.5)
+    w.set_values(samples=10_000)  # clipped, as the slider does
+    assert w.value("samples") == 600 and w.ok
+
+
+def test_a_change_of_k_or_the_radius_tests_no_edge_and_gives_the_fresh_roadmap(monkeypatch):
+    import course_lib.roadmap as R
+
+    tested = []
+    clear = R.segments_clear
+    monkeypatch.setattr(
+        R,
+        "segments_clear",
+        lambda test, p, q, **kw: (tested.append(len(p)), clear(test, p, q, **kw))[1],
+    )
+    w = roadmap_explorer(samples=150, seed=2)
+    s = scenarios.PATH_1
+    test = collision_test(s.arm, s.workspace)
+    for name, value in [("k", 6), ("radius_deg", 40), ("k", 10), ("radius_deg", 60)]:
+        tested.clear()
+        w.controls[name].value = value
+        # no roadmap edge tested: only the query's links of start and goal (k at most each)
+        assert len(tested) == 2 and sum(tested) <= 2 * w.value("k"), (name, value, tested)
+        rm = build_roadmap(
+            test, 2, samples=150, seed=2, k=w.value("k"), radius_deg=w.value("radius_deg")
+        )
+        np.testing.assert_array_equal(w.roadmap.edges, rm.edges)
+    tested.clear()
+    w.controls["k"].value = 11  # one more neighbour: only the new candidates
+    assert 2 * 11 < sum(tested) < len(w.roadmap.edges) / 3

@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import html
 import math
+import numbers
 import time
 from collections.abc import Iterator, Sequence
 
@@ -17,6 +18,8 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from .. import scenarios
+from .._validate import choice, flag, instance
 from ._compositor import IMAGE_FORMAT, Compositor
 
 #: Figure resolution of the explorers (dots per inch); lower renders faster.
@@ -86,6 +89,13 @@ def _new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
+
+
+def _scenario(scenario: object) -> scenarios.Scenario:
+    """An explorer's ``scenario`` argument: a Scenario, or None for the course's default."""
+    if scenario is None:
+        return scenarios.DEFAULT
+    return instance("scenario", scenario, scenarios.Scenario, "a Scenario or None")
 
 
 def _sentence(exc: BaseException) -> str:
@@ -254,14 +264,61 @@ class Explorer(W.VBox):
         """The current value of control ``name``."""
         return self.controls[name].value
 
-    def set_values(self, **values) -> None:
-        """Set controls by name (clipped to their range, as a slider does), updating once."""
+    def set_values(self, **values: object) -> None:
+        """Set controls by name, updating once.
+
+        A slider's value is clipped to its range, as the slider itself does; a value with
+        no answer (NaN, an unreachable target) is reported on the status line, as when it
+        comes from a widget. This is a call from code, so a mistake in the call itself is
+        an exception naming the control, raised before any control changes: an unknown
+        name or a value of the wrong kind (not a number for a slider, a float for a whole
+        number slider, not True or False for a checkbox) is a ``TypeError``, a choice
+        that is not one of a toggle's or a dropdown's options a ``ValueError``.
+
+        Examples
+        --------
+        >>> from course_lib.widgets import arm_explorer
+        >>> w = arm_explorer()
+        >>> w.set_values(alpha_deg=400.0, beta_deg=90.0)  # clipped, as by the slider
+        >>> w.value("alpha_deg")
+        360.0
+        >>> w.set_values(l1="abc")
+        Traceback (most recent call last):
+        ...
+        TypeError: l1 must be a number (the slider runs from 0 to 100), got str 'abc'
+        """
+        checked = {name: self._checked(name, v) for name, v in values.items()}
         with self.batch():
-            for name, v in values.items():
-                c = self.controls[name]
-                if isinstance(c, W.FloatSlider):
-                    v = float(np.clip(v, c.min, c.max))
-                c.value = v
+            for name, v in checked.items():
+                self.controls[name].value = v
+
+    def _checked(self, name: str, v: object) -> object:
+        """``v`` as control ``name`` takes it, or the ``TypeError``/``ValueError``."""
+        c = self.controls.get(name)
+        if c is None:
+            known = ", ".join(self.controls)
+            raise TypeError(f"{name!r} is not a control of this explorer; its controls: {known}")
+        if isinstance(c, (W.FloatSlider, W.IntSlider)):
+            whole = isinstance(c, W.IntSlider)
+            kinds = (numbers.Integral,) if whole else (numbers.Real,)
+            if isinstance(v, (bool, np.bool_)) or not isinstance(v, kinds):
+                what = "a whole number" if whole else "a number"
+                raise TypeError(
+                    f"{name} must be {what} (the slider runs from {c.min:g} to {c.max:g}), "
+                    f"got {type(v).__name__} {v!r:.60}"
+                )
+            if whole:
+                return int(min(max(int(v), c.min), c.max))
+            return float(np.clip(float(v), c.min, c.max))  # NaN stays: the status line says
+        if isinstance(c, W.Checkbox):
+            return flag(name, v)
+        if isinstance(c, (W.Dropdown, W.ToggleButtons)):
+            options = [o[1] if isinstance(o, tuple) else o for o in c.options]
+            numeric = all(isinstance(o, float) for o in options)
+            if numeric and isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)):
+                v = float(v)  # 4 for a dropdown of 4.0, 2.0, ...
+            return choice(name, v, options)
+        return v
 
     # ------------------------------------------------------------ pointer
     def _listen(self) -> bool:

@@ -11,6 +11,7 @@ from matplotlib.patches import Circle as CirclePatch
 
 from .. import plotting as P
 from .. import scenarios
+from .._validate import instance
 from ..cspace import collides
 from ..geometry import Workspace
 from ..kinematics import Arm, UnreachableError
@@ -177,6 +178,11 @@ def arm_explorer(arm: Arm | None = None, workspace: Workspace | None = None) -> 
     -------
     Explorer
 
+    Raises
+    ------
+    TypeError
+        For an ``arm`` that is not an Arm, a ``workspace`` that is not a Workspace.
+
     Examples
     --------
     >>> w = arm_explorer()
@@ -189,8 +195,12 @@ def arm_explorer(arm: Arm | None = None, workspace: Workspace | None = None) -> 
     True
     """
     sc = scenarios.DEFAULT
-    arm = sc.arm if arm is None else arm
-    workspace = sc.workspace if workspace is None else workspace
+    arm = sc.arm if arm is None else instance("arm", arm, Arm, "an Arm or None")
+    workspace = (
+        sc.workspace
+        if workspace is None
+        else instance("workspace", workspace, Workspace, "a Workspace or None")
+    )
     if arm == sc.arm:
         pose = tuple(float(v) for v in sc.start_q())
         target = sc.goal

@@ -18,7 +18,16 @@ from .. import scenarios
 from ..cspace import CSpace, build_cspace
 from ..geometry import Circle, Rectangle, Workspace
 from ..kinematics import Arm, UnreachableError
-from ._base import _CONTROL_WIDTH, _LABEL_WIDTH, Explorer, Problem, _deg, _new_figure, _slider
+from ._base import (
+    _CONTROL_WIDTH,
+    _LABEL_WIDTH,
+    Explorer,
+    Problem,
+    _deg,
+    _new_figure,
+    _scenario,
+    _slider,
+)
 
 __all__ = ["cspace_explorer"]
 
@@ -415,4 +424,4 @@ def cspace_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     >>> [type(ob).__name__ for ob in w.scenario.workspace.obstacles]
     ['Circle', 'Rectangle']
     """
-    return _CSpaceExplorer(scenarios.DEFAULT if scenario is None else scenario)
+    return _CSpaceExplorer(_scenario(scenario))

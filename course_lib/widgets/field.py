@@ -23,7 +23,7 @@ from mpl_toolkits.mplot3d import Axes3D, proj3d
 from .. import plotting as P
 from .. import scenarios
 from ..kinematics import UnreachableError
-from ._base import Explorer, Problem, _new_figure, _slider, _toggle
+from ._base import Explorer, Problem, _new_figure, _scenario, _slider, _toggle
 
 __all__ = ["field_explorer"]
 
@@ -284,4 +284,4 @@ def field_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     >>> w.ok
     True
     """
-    return _FieldExplorer(scenarios.DEFAULT if scenario is None else scenario)
+    return _FieldExplorer(_scenario(scenario))

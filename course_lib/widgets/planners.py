@@ -16,7 +16,7 @@ from .. import scenarios
 from ..descent import gradient_descent
 from ..kinematics import UnreachableError
 from ..wavefront import first_collision, wavefront, wavefront_path
-from ._base import Explorer, Problem, _checkbox, _new_figure, _slider, _toggle
+from ._base import Explorer, Problem, _checkbox, _new_figure, _scenario, _slider, _toggle
 from .field import _gain_slider, _rho0
 
 __all__ = ["descent_explorer", "wavefront_explorer"]
@@ -235,7 +235,7 @@ def descent_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     >>> w.message.startswith("descent:")
     True
     """
-    return _DescentExplorer(scenarios.DEFAULT if scenario is None else scenario)
+    return _DescentExplorer(_scenario(scenario))
 
 
 def _round_up(top: int) -> int:
@@ -376,4 +376,4 @@ def wavefront_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     >>> w.message.startswith("wave-front: reached")
     True
     """
-    return _WavefrontExplorer(scenarios.DEFAULT if scenario is None else scenario)
+    return _WavefrontExplorer(_scenario(scenario))

@@ -17,8 +17,10 @@ from matplotlib.figure import Figure
 
 from .. import plotting as P
 from .. import scenarios
+from .._constants import TWO_PI
+from .._validate import choice, integer, number
 from ..paths import collision_test, joint_length, shortcut, tip_travel
-from ..plotting.three_link import draw_roadmap
+from ..plotting.three_link import _segments_deg, draw_roadmap
 from ..roadmap import Roadmap, build_roadmap
 from ..wavefront import first_collision
 from ._base import Explorer
@@ -59,7 +61,11 @@ class _RoadmapExplorer(Explorer):
         FigureCanvasAgg(fig)
         self.ax_cs, self.ax_ws = fig.subplots(1, 2)
         self._cache: dict[tuple, Roadmap] = {}
-        self._drawn: list = []
+        # per set-up and seed: the last roadmap built, reused by the next build
+        self._bases: dict[tuple, Roadmap] = {}
+        self._tests: dict[str, object] = {}
+        self._art: tuple | None = None  # the roadmap's artists, made once per set-up
+        self._arms: list = []
         self._setup_name = ""
         self.roadmap: Roadmap | None = None
         self.result = None
@@ -70,6 +76,8 @@ class _RoadmapExplorer(Explorer):
 
     def _frame_for(self, s: scenarios.Scenario) -> None:
         """Draw the C-space image and the room (the parts that change with the set-up)."""
+        self.forget(*self.compositor.layers)  # every layer is on these axes
+        self._art, self._arms = None, []
         for ax in (self.ax_cs, self.ax_ws):
             ax.clear()
         P.draw_cspace(s.cspace(), ax=self.ax_cs, legend=False)
@@ -80,13 +88,29 @@ class _RoadmapExplorer(Explorer):
         self.ax_ws.set_title("workspace")
         self.invalidate(frame=True)
 
+    def _build(
+        self, name: str, s: scenarios.Scenario, samples: int, k: int, radius_deg: int, seed: int
+    ) -> Roadmap:
+        """The roadmap of these settings, reusing the last one of the set-up and seed: its
+        nodes (same samples) and every edge verdict so far between the nodes both share
+        (any samples), so a change of ``k``, the radius or ``samples`` tests only edges
+        never tested (the same roadmap as a fresh build)."""
+        test = self._tests.get(name)
+        if test is None:
+            test = self._tests[name] = collision_test(s.arm, s.workspace)
+        nodes_key = (name, seed)
+        base = self._bases.pop(nodes_key, None)
+        rm = build_roadmap(
+            test, 2, samples=samples, k=k, radius_deg=radius_deg, seed=seed, reuse=base
+        )
+        if len(self._bases) >= 8:  # those of the set-ups and seeds seen last are kept
+            del self._bases[next(iter(self._bases))]
+        self._bases[nodes_key] = rm  # it carries its base's verdicts too
+        return rm
+
     def _compute(self) -> str:
         name = self.value("setup")
         s = scenarios.ALL[name]
-        for a in self._drawn:
-            self.forget(a)
-            a.remove()
-        self._drawn = []
         if name != self._setup_name:
             self._setup_name = name
             self._frame_for(s)
@@ -99,8 +123,7 @@ class _RoadmapExplorer(Explorer):
         )
         rm = self._cache.get(key)
         if rm is None:
-            test = collision_test(s.arm, s.workspace)
-            rm = build_roadmap(test, 2, samples=key[1], k=key[2], radius_deg=key[3], seed=key[4])
+            rm = self._build(name, s, *key[1:])
             if len(self._cache) > 16:
                 self._cache.clear()
             self._cache[key] = rm
@@ -110,25 +133,13 @@ class _RoadmapExplorer(Explorer):
         path = r.path
         if r.reached and self.value("shorten"):
             path = shortcut(path, partial(first_collision, s.arm, s.workspace))
-        drawn = draw_roadmap(rm, ax=self.ax_cs, path=path if r.reached else None)
-        ends = np.degrees(np.mod(np.stack([s.start_q(), s.goal_q()]), 2 * np.pi))
-        drawn += self.ax_cs.plot(*ends[0], "o", color=P.START_COLOR, markersize=8)
-        drawn += self.ax_cs.plot(*ends[1], "*", color=P.GOAL_COLOR, markersize=13)
+        self._draw(s, rm, path if r.reached else None)
         edges = f"{len(rm.nodes)} nodes, {len(rm.edges)} of {rm.edges_tested} candidate edges free"
         if not r.reached:
-            self._drawn = drawn
-            self.layer(*drawn)
-            self.invalidate()
             raise ValueError(
                 f"Roadmap of {edges}: it does not join start and goal; "
                 "try more samples, a larger radius or more neighbours."
             )
-        tips = s.arm.forward(path[:, 0], path[:, 1])[1]
-        drawn += self.ax_ws.plot(tips[:, 0], tips[:, 1], color=P.PATH_COLOR, lw=2)
-        drawn += P.draw_arm(s.arm, np.stack([path[0], path[-1]]), ax=self.ax_ws)
-        self._drawn = drawn
-        self.layer(*drawn)
-        self.invalidate()
         clear = first_collision(s.arm, s.workspace, path) is None
         return (
             f"Roadmap of {edges}; path of {len(path) - 1} segments, "
@@ -136,6 +147,56 @@ class _RoadmapExplorer(Explorer):
             f"{tip_travel(s.arm, path):.0f} units; dense re-check: "
             f"{'no collision' if clear else 'COLLISION'}."
         )
+
+    def _draw(self, s: scenarios.Scenario, rm: Roadmap, path: np.ndarray | None) -> None:
+        """Show ``rm`` and ``path`` (None: no path): the artists :func:`draw_roadmap` made for
+        the first roadmap of this set-up, updated in place, so a change builds no artist
+        but the two arms; the edges are one line broken by NaNs (about 20 ms a change less than
+        a path per edge, which matplotlib makes and draws one by one)."""
+        if self._art is None:
+            made, dots, route = draw_roadmap(rm, ax=self.ax_cs, path=rm.nodes[:1])
+            # the edges as one line broken by NaNs, in draw_roadmap's style
+            (lines,) = self.ax_cs.plot(
+                [],
+                [],
+                color=made.get_edgecolor()[0],
+                lw=float(made.get_linewidth()[0]),
+                solid_capstyle="butt",
+                label=made.get_label(),
+                zorder=made.get_zorder(),
+            )
+            made.remove()
+            ends = np.degrees(np.mod(np.stack([s.start_q(), s.goal_q()]), TWO_PI))
+            (start,) = self.ax_cs.plot(*ends[0], "o", color=P.START_COLOR, markersize=8)
+            (goal,) = self.ax_cs.plot(*ends[1], "*", color=P.GOAL_COLOR, markersize=13)
+            (trace,) = self.ax_ws.plot([], [], color=P.PATH_COLOR, lw=2)
+            self._art = (lines, dots, route, trace)
+            self.layer(lines, dots, route, start, goal, trace)
+        lines, dots, route, trace = self._art
+        e = rm.edges
+        lines.set_data(*_broken(_segments_deg(rm.nodes[e[:, 0]], rm.nodes[e[:, 1]])))
+        dots.set_data(*np.degrees(rm.nodes).T)
+        p = rm.nodes[:0] if path is None else path
+        route.set_segments(_segments_deg(p[:-1], p[1:]))
+        for a in self._arms:
+            self.forget(a)
+            a.remove()
+        self._arms = []
+        if path is None:
+            trace.set_data([], [])
+        else:
+            tips = s.arm.forward(path[:, 0], path[:, 1])[1]
+            trace.set_data(tips[:, 0], tips[:, 1])
+            self._arms = P.draw_arm(s.arm, np.stack([path[0], path[-1]]), ax=self.ax_ws)
+            self.layer(*self._arms)
+        self.invalidate()
+
+
+def _broken(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Line segments ``(M, 2, 2)`` as the x and y of one line, a NaN between segments."""
+    pts = np.full((len(segments), 3, 2), np.nan)
+    pts[:, :2] = segments
+    return pts[..., 0].ravel(), pts[..., 1].ravel()
 
 
 def roadmap_explorer(
@@ -147,11 +208,27 @@ def roadmap_explorer(
     (neighbours tried per node), ``radius_deg`` (longest edge), ``seed`` and ``shorten``
     (apply the shortcut to the path found).
 
+    Parameters
+    ----------
+    setup : str
+        One of ``"PATH_1"``, ``"PATH_2"``, ``"PATH_3"``, ``"LOCAL_MINIMUM"``.
+    samples, k, seed : int
+        Within the sliders' ranges: 10 to 600, 1 to 20, 0 to 19.
+    radius_deg : float
+        5 to 180 degrees, rounded to a whole degree (the slider's unit).
+
     Returns
     -------
     Explorer
         ``w.roadmap`` is the current :class:`~course_lib.roadmap.Roadmap` and ``w.result``
         its last query's :class:`~course_lib.result.PlanResult`.
+
+    Raises
+    ------
+    TypeError
+        For an argument of the wrong type (a float ``samples``, a number for ``setup``).
+    ValueError
+        For a value outside its range, NaN included.
 
     Examples
     --------
@@ -162,6 +239,9 @@ def roadmap_explorer(
     >>> w.ok, "does not join" in w.message
     (False, True)
     """
-    if setup not in SETUPS:
-        raise ValueError(f"setup must be one of {SETUPS}, got {setup!r}")
-    return _RoadmapExplorer(setup, samples, k, radius_deg, seed)
+    choice("setup", setup, SETUPS)
+    samples = integer("samples", samples, low=10, high=600)
+    k = integer("k", k, low=1, high=20)
+    radius = number("radius_deg", radius_deg, low=5, high=180, unit="degrees")
+    seed = integer("seed", seed, low=0, high=19)
+    return _RoadmapExplorer(setup, samples, k, round(radius), seed)
