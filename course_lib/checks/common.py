@@ -38,8 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .harness import Fail, Todo, call, check, returned_none
-from .harness import as_number as _as_number
+from .harness import Fail, Todo, as_number, call, check
 
 __all__ = [
     "check",
@@ -245,13 +244,6 @@ def run(
     if outcome is not None:
         raise outcome
     return value
-
-
-def as_number(value: Any, fname: str, where: str, what: str = "a number") -> float:
-    """:func:`harness.as_number`, and ``None`` asks whether ``return`` was forgotten."""
-    if value is None:
-        raise Fail(f"your {fname} returned None {where}; expected {what}." + returned_none(None))
-    return _as_number(value, fname, where, what)
 
 
 def _names_used(fn: Any) -> set[str]:

@@ -110,6 +110,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..kinematics import Arm
+from . import _worker
 from ._sandbox import (
     _Capture,
     _forbid,
@@ -171,6 +172,22 @@ def _decide(env: Mapping[str, str]) -> str | None:
 
 
 _STRICT_REASON = _decide(_starting_environment())
+
+
+def _frozen_mode() -> Callable[[], tuple[str | None, float, bool]]:
+    """The mode as this module found it when first imported, before any answer cell ran:
+    ``(strict reason, TIME_LIMIT, inside the grading worker)``, held in a closure that
+    rebinding ``_STRICT_REASON``, ``strict`` or ``TIME_LIMIT`` does not reach."""
+    reason, budget = _STRICT_REASON, TIME_LIMIT
+    worker = _starting_environment().get(_worker.WORKER_ENV) == "1"
+
+    def mode() -> tuple[str | None, float, bool]:
+        return reason, budget, worker
+
+    return mode
+
+
+_mode = _frozen_mode()
 
 
 def strict() -> bool:
@@ -386,6 +403,8 @@ def call(
     watchdog = _Watchdog(state, remaining)
     error: BaseException | None = None
     value: Any = None
+    watch = getattr(_local, "watch", None)  # in the grading worker: namespaces compared
+    before: Any = None
     try:
         try:
             capture.start()
@@ -395,6 +414,8 @@ def call(
                     for name, helper in helpers.items():
                         swap.set(namespace, name, helper, mapping=True)
             _forbid(swap, fn, forbidden, state)
+            if watch is not None:
+                before = watch.snapshot()
             watchdog.arm(sys._getframe())
             try:
                 value = fn(*args)
@@ -404,6 +425,10 @@ def call(
             watchdog.disarm()
             error = exc
         finally:
+            if before is not None and watch is not None:
+                changed = watch.changed(before, watch.snapshot())
+                if changed is not None:
+                    error = _Tampered(changed)
             swap.restore()
             output = capture.stop()
     finally:
@@ -413,6 +438,11 @@ def call(
         state_output = getattr(_local, "output", None)
         if state_output is not None and output not in state_output:
             state_output.append(output)
+    if isinstance(error, _Tampered):
+        raise Fail(
+            f"your {fname} changed {error.what} {where}; an answer may not change numpy, the "
+            "builtins or course_lib, which the check judges with."
+        )
     if error is None and state.forbidden_used is not None:
         error = _Forbidden()  # the call was recorded; the verdict says which
     if error is None:
@@ -423,6 +453,14 @@ def call(
             state.returned.append((fname, where, None))
         return value
     return _verdict_of(error, fn, fname, where, state)
+
+
+class _Tampered(Exception):
+    """The student's call changed a namespace the check relies on (grading worker only)."""
+
+    def __init__(self, what: str) -> None:
+        super().__init__(what)
+        self.what = what
 
 
 def _verdict_of(error: BaseException, fn: Any, fname: str, where: str, state: _State) -> Any:
@@ -578,12 +616,127 @@ def need_function(answer: Any, fname: str) -> None:
         )
 
 
+_PLAIN = (type(None), bool, int, float, complex, str, bytes)
+_NUMBERS_BY_VALUE = ("fractions.Fraction", "decimal.Decimal")
+
+
+def plain(value: Any, fname: str, where: str, what: str = "a value", *, _depth: int = 0) -> Any:
+    """What the student returned, made of exact built-in and numpy values, or :class:`Fail`.
+
+    A check compares, formats and converts what the student's function returned; an object of
+    a class of the student's own could lie to all of that (an ``__eq__`` that is always true,
+    an ``__array__`` that shows another array). So before it is judged a value becomes plain:
+    ``str``, ``int`` and ``float`` subclasses become the exact type (through the built-in's
+    own conversion, never the subclass's), array subclasses become ``np.ndarray`` (a copy),
+    tuples, lists and dicts are rebuilt element by element, exact numpy scalars, arrays and
+    the course's own classes stay as they are, ``Fraction`` and ``Decimal`` become floats;
+    anything else, a subclass of a course class included, is refused with a sentence.
+
+    Parameters
+    ----------
+    value : object
+        What the student's function returned.
+    fname, where : str
+        The function's name and the inputs, as the messages say them.
+    what : str, optional
+        What the exercise expects, for the message (``"a number"``).
+
+    Returns
+    -------
+    object
+        ``value`` made plain.
+
+    Raises
+    ------
+    Fail
+        ``value`` is (or holds) an object of another class.
+
+    Examples
+    --------
+    >>> class Yes(str):
+    ...     def __eq__(self, other):
+    ...         return True
+    ...     __hash__ = str.__hash__
+    >>> got = plain(Yes("wavefront"), "better_planner", "for the three paths")
+    >>> type(got).__name__, got == "potential"
+    ('str', False)
+    >>> plain([1.5, (2, "a")], "f", "for x = 1")
+    [1.5, (2, 'a')]
+    >>> class Liar:
+    ...     def __bool__(self):
+    ...         return True
+    >>> try:
+    ...     plain(Liar(), "reachable", "for (1, 2)", "True or False")
+    ... except Fail as exc:
+    ...     print(str(exc)[:72])
+    your reachable returned a Liar for (1, 2), an object of a class of its o
+    """
+    kind = type(value)  # type() cannot be lied to, unlike isinstance and __class__
+    if kind in _PLAIN:
+        return value
+    if _depth > 20:
+        raise Fail(f"your {fname} returned a value nested too deep {where}; expected {what}.")
+    if issubclass(kind, np.ndarray):
+        arr = value if kind is np.ndarray else np.array(value, subok=False, copy=True)
+        if arr.dtype.kind == "O":
+            items = [plain(v, fname, where, what, _depth=_depth + 1) for v in arr.ravel()]
+            out = np.empty(arr.shape, dtype=object)
+            out.ravel()[:] = items
+            return out
+        return arr
+    if issubclass(kind, np.generic):
+        if kind.__module__ == "numpy":
+            return value
+        return np.array(value, subok=False).reshape(()).item()
+    for base, convert in ((bool, bool), (int, int.__int__), (float, float.__float__)):
+        if issubclass(kind, base):
+            return convert(value)
+    if issubclass(kind, str):
+        return str.__str__(value)
+    if issubclass(kind, (tuple, list)):
+        base = tuple if issubclass(kind, tuple) else list
+        items = [plain(v, fname, where, what, _depth=_depth + 1) for v in base.__iter__(value)]
+        return base(items)
+    if issubclass(kind, dict):
+        return {
+            plain(k, fname, where, what, _depth=_depth + 1): plain(
+                v, fname, where, what, _depth=_depth + 1
+            )
+            for k, v in dict.items(value)
+        }
+    if f"{kind.__module__}.{kind.__qualname__}" in _NUMBERS_BY_VALUE:
+        return float(value)
+    if _course_class(kind):
+        return value  # the course's own class, not a subclass of it
+    built_on = [c.__name__ for c in kind.__mro__[1:] if _course_class(c)]
+    extra = f" built on the course's {built_on[0]}" if built_on else ""
+    article = "an" if kind.__name__[:1].lower() in "aeiou" else "a"
+    raise Fail(
+        f"your {fname} returned {article} {kind.__name__} {where}, an object of a class of its "
+        f"own{extra}; expected {what}, made of plain values (numbers, strings, tuples, lists, "
+        "arrays)."
+    )
+
+
+def _course_class(kind: type) -> bool:
+    """A class defined in ``course_lib`` and found there under its name (a class can claim
+    any ``__module__``; it cannot put itself in the course's module)."""
+    module = kind.__module__ if isinstance(kind.__module__, str) else ""
+    if not (module == "course_lib" or module.startswith("course_lib.")):
+        return False
+    found: Any = sys.modules.get(module)
+    for part in kind.__qualname__.split("."):
+        found = getattr(found, part, None)
+    return found is kind
+
+
 def as_point(value: Any, fname: str, where: str, what: str = "a pair (x, y)") -> NDArray:
     """What the student returned as a finite pair, or :class:`Fail` saying what it was.
 
     >>> as_point((1, 2), "forward", "for alpha = 0")
     array([1., 2.])
     """
+    value = plain(value, fname, where, what)
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -603,6 +756,7 @@ def as_number(value: Any, fname: str, where: str, what: str = "a number") -> flo
     >>> as_number(np.float32(0.5), "length", "for the path")
     0.5
     """
+    value = plain(value, fname, where, what)
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -623,6 +777,7 @@ def as_bool(value: Any, fname: str, where: str) -> bool:
     >>> as_bool(np.True_, "reachable", "for (1, 2)")
     True
     """
+    value = plain(value, fname, where, "True or False")
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, np.ndarray) and value.size == 1 and value.dtype == bool:
@@ -674,25 +829,29 @@ def check(
     """
 
     def decorate(body: Callable[_P, str]) -> Callable[_P, CheckResult]:
+        mode = _mode  # taken when the check is made (on import), not when it runs
+
         @functools.wraps(body)
         def run_check(*args: _P.args, **kwargs: _P.kwargs) -> CheckResult:
-            outer_state = getattr(_local, "state", None)
-            outer_output = getattr(_local, "output", None)
-            state = _State(TIME_LIMIT if time_limit is None else time_limit)
-            _local.state, _local.output = state, []
-            capture = _Capture()  # the check's own code must not write to stderr either
-            capture.start()
-            try:
-                result = _run(name, body, args, kwargs, state)
-            finally:
-                capture.stop()
-                student_output = "\n".join(_local.output)
-                _local.state, _local.output = outer_state, outer_output
-            if student_output:
-                result = CheckResult(result.name, result.state, result.message, student_output)
-            if strict() and not result.passed:
+            reason, default_budget, in_worker = mode()
+            strict_now = reason is not None or _STRICT_REASON is not None  # on, never off
+            if strict_now and not in_worker and _worker.available():
+                budget = time_limit
+                if budget is None:  # a lower TIME_LIMIT is honoured, a higher one is not
+                    budget = default_budget
+                    if isinstance(TIME_LIMIT, (int, float)) and 0 < TIME_LIMIT < budget:
+                        budget = float(TIME_LIMIT)
+                result = CheckResult(
+                    name, *_worker.judge(run_check, name, budget, args, kwargs, body)
+                )
+            else:
+                budget = TIME_LIMIT if time_limit is None else time_limit
+                result = _judge_here(name, body, args, kwargs, budget)
+            if strict_now and not result.passed:
                 raise CheckFailed(result)
             return result
+
+        run_check._course_check = (name, body, time_limit)  # type: ignore[attr-defined]
 
         signature = inspect.signature(body)
         run_check.__signature__ = signature.replace(  # type: ignore[attr-defined]
@@ -702,6 +861,46 @@ def check(
         return run_check
 
     return decorate
+
+
+def _judge_here(
+    name: str,
+    body: Callable[..., str],
+    args: Any,
+    kwargs: Any,
+    budget: float,
+    watch: _worker.Watch | None = None,
+) -> CheckResult:
+    """Run a check's body in this process: its verdict, with what the student's code printed.
+
+    ``watch`` (in the grading worker) compares the namespaces the check relies on around
+    every call of the student's code and over the whole check.
+    """
+    outer = [getattr(_local, key, None) for key in ("state", "output", "watch")]
+    state = _State(budget)
+    _local.state, _local.output, _local.watch = state, [], watch
+    capture = _Capture()  # the check's own code must not write to stderr either
+    capture.start()
+    try:
+        baseline = watch.snapshot() if watch is not None else None
+        result = _run(name, body, args, kwargs, state)
+        if watch is not None:
+            changed = watch.changed(baseline, watch.snapshot())
+            if changed is not None and result.state != "failed":
+                result = CheckResult(
+                    name,
+                    "failed",
+                    f"While the check ran, {changed} was changed (by your code or by what it "
+                    "returned); an answer may not change numpy, the builtins or course_lib, "
+                    "which the check judges with.",
+                )
+    finally:
+        capture.stop()
+        student_output = "\n".join(_local.output)
+        _local.state, _local.output, _local.watch = outer
+    if student_output:
+        result = CheckResult(result.name, result.state, result.message, student_output)
+    return result
 
 
 def _run(name: str, body: Callable[..., str], args: Any, kwargs: Any, state: _State) -> CheckResult:
@@ -751,3 +950,7 @@ def close(got: NDArray | float, expected: NDArray | float, scale: float = 1.0) -
     (True, False)
     """
     return bool(np.allclose(got, expected, rtol=1e-7, atol=1e-9 * max(scale, 1.0)))
+
+
+if _STRICT_REASON is not None and not _mode()[2] and _worker.available():
+    _worker.start(_starting_environment())  # now: before any answer cell can have run
