@@ -6,7 +6,10 @@ updates and the full redraw of the figure to the JPEG that the notebook shows (w
 includes ``fig.canvas.draw()``). Slider values are never repeated, and before a toggle's
 change the scenarios module's field cache is cleared, so no cache answers for the control
 that changed. (A field that does not depend on it, as for a new start, comes from the cache,
-as it does in the notebook.) The goal is under 150 ms per change.
+as it does in the notebook.) The goal is under 150 ms per change. The note gives the median
+CPU time of a change too (the process's own, less inflated by a loaded machine).
+
+``python benchmarks/bench_widgets.py roadmap`` times only the explorer named.
 
 Baseline, measured in the same run: "new figure per change", building the whole explorer
 (figure, artists, first computation and render) again, which is what an explorer that does
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import itertools
 import os
+import time
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
@@ -76,6 +80,20 @@ def _clear_field_cache() -> None:
         clear()
 
 
+def _wall_and_cpu(fn, *, repeat: int) -> tuple[float, float]:
+    """Median wall time and median CPU time of this process for ``fn()``, seconds, over
+    ``repeat`` runs after one warm-up (the CPU time is what a loaded machine inflates
+    least: the wall time also counts the waits for a core)."""
+    fn()
+    wall, cpu = [], []
+    for _ in range(repeat):
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append(time.perf_counter() - w0)
+        cpu.append(time.process_time() - c0)
+    return sorted(wall)[repeat // 2], sorted(cpu)[repeat // 2]
+
+
 def run(only: str = "") -> tuple[str, list[Row]]:
     """Time every case, or only those of the explorer named ``only``."""
     rows = []
@@ -92,7 +110,7 @@ def run(only: str = "") -> tuple[str, list[Row]]:
                 _clear_field_cache()
             w.controls[name].value = next(seq)
 
-        t = median_time(change, repeat=9)
+        t, cpu = _wall_and_cpu(change, repeat=9)
 
         def full_redraw(w=w) -> None:
             w.invalidate(frame=True)
@@ -107,7 +125,8 @@ def run(only: str = "") -> tuple[str, list[Row]]:
                 t,
                 "new figure per change",
                 base,
-                f"{verdict} (goal < 150 ms); a full redraw alone: {full * 1e3:.0f} ms; {w.message}",
+                f"{verdict} (goal < 150 ms); CPU {cpu * 1e3:.0f} ms a change; "
+                f"a full redraw alone: {full * 1e3:.0f} ms; {w.message}",
             )
         )
     return "Explorers: one control change (recompute + redraw), default resolution", rows

@@ -28,7 +28,10 @@ never reaches, a value that is not a number) is reported in one sentence on the 
 line and the next good value recovers; nothing raises into the notebook.
 
 For tests and scripts: ``w.controls`` maps names to the control widgets (setting a
-``value`` runs the update; ``w.set_values(...)`` sets several with one update),
+``value`` runs the update; ``w.set_values(...)`` sets several with one update; being a call
+from code, it raises a ``TypeError`` or ``ValueError`` naming the control for an unknown
+name or a value of the wrong kind, before changing anything, while a value of the right
+kind with no answer goes to the status line as from a widget),
 ``w.update()`` recomputes and redraws, ``w.click(ax, x, y)`` and ``w.drag(ax, points)``
 act as the mouse would, ``w.message`` is the status text, ``w.ok`` says whether the current
 values have an answer, and ``w.fig`` is the (one) figure.
