@@ -36,8 +36,12 @@ def contact_tolerance(*coordinates: float) -> float:
     --------
     >>> contact_tolerance(0.0, 100.0, -5.0)
     1e-10
+
+    Each coordinate is a finite number (a bool or a string is a ``TypeError``, NaN a
+    ``ValueError``, naming ``coordinates[k]``).
     """
-    return CONTACT_RTOL * max([1.0] + [abs(c) for c in coordinates])
+    scale = [abs(number(f"coordinates[{k}]", c)) for k, c in enumerate(coordinates)]
+    return CONTACT_RTOL * max([1.0] + scale)
 
 
 def _coordinate(name: str, value: object, *, low: float | None = None) -> float:

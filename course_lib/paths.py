@@ -79,9 +79,19 @@ def _path(path: ArrayLike, name: str = "path", joints: int | None = None) -> NDA
     return path_of(name, path, joints=joints)
 
 
-def _hits(test: CollisionTest, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """``test(pts)`` as bools, one per configuration, or a ``TypeError`` naming ``test``."""
-    hit = np.asarray(test(pts))
+def _hits(test: CollisionTest, pts: NDArray[np.float64], what: str) -> NDArray[np.bool_]:
+    """``test(pts)`` as bools, one per configuration, or a ``TypeError`` naming ``test``.
+
+    A test that refuses the configurations (a two-link test given three joints) says so
+    naming ``what`` they came from as well as its own complaint.
+    """
+    try:
+        hit = np.asarray(test(pts))
+    except (TypeError, ValueError) as exc:
+        error = TypeError if isinstance(exc, TypeError) else ValueError
+        raise error(
+            f"test refused the configurations of {what} ({pts.shape[-1]} joints): {exc}"
+        ) from exc
     if hit.shape != pts.shape[:-1] or hit.dtype.kind not in "bui":
         raise TypeError(
             f"test must return one bool per configuration, shape {pts.shape[:-1]}, got "
@@ -163,6 +173,17 @@ def segments_clear(
     b = _path(q, "q")
     if a.shape != b.shape:
         raise ValueError(f"p and q must have the same shape, got {a.shape} and {b.shape}")
+    return _clear(test, a, b, step_deg, "p and q")
+
+
+def _clear(
+    test: CollisionTest,
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    step_deg: float,
+    what: str,
+) -> NDArray[np.bool_]:
+    """:func:`segments_clear` on validated ends; ``what`` names them in a message."""
     delta = _wrap(b - a)
     steps = step_counts("max_step_deg", np.max(np.abs(delta), axis=1), step_deg)
     counts = steps + 1
@@ -177,7 +198,7 @@ def segments_clear(
         local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
         t = local / steps[seg]
         pts = a[seg] + t[:, None] * delta[seg]
-        hit = _hits(test, pts)
+        hit = _hits(test, pts, what)
         bad = np.unique(seg[hit])
         clear[bad] = False
         lo = hi
@@ -200,10 +221,11 @@ def dense_first_collision(
     0
     """
     function("test", test, "a collision test, configurations (..., d) to bools")
+    step_deg = number("max_step_deg", max_step_deg, low=0, strict=True, unit="degrees")
     p = _path(path)
     if len(p) == 1:
         p = np.concatenate([p, p])
-    clear = segments_clear(test, p[:-1], p[1:], max_step_deg=max_step_deg)
+    clear = _clear(test, p[:-1], p[1:], step_deg, "path")
     return None if clear.all() else int(np.argmin(clear))
 
 

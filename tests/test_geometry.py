@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from course_lib import Circle, Rectangle, Workspace
-from course_lib.geometry import segment_in_box, segment_point_distance
+from course_lib.geometry import contact_tolerance, segment_in_box, segment_point_distance
 
 pt = st.tuples(st.floats(-20, 120), st.floats(-20, 120))
 
@@ -179,3 +179,19 @@ def test_valid_points_keep_their_answers():
     assert c.contains([[0, 1], [1, 1], [0.6, 0.8]]).tolist() == [True, False, True]
     assert c.segment_hits([[-2, 0], [-2, 2]], [[2, 0], [2, 2]]).tolist() == [True, False]
     assert Workspace().contains(np.array([[0, 100], [100.5, 0]])).tolist() == [True, False]
+
+
+@pytest.mark.parametrize(
+    ("bad", "error"),
+    [
+        (np.nan, ValueError),
+        (np.inf, ValueError),
+        (None, TypeError),
+        ("1", TypeError),
+        (True, TypeError),
+    ],
+)
+def test_contact_tolerance_takes_finite_numbers(bad, error):
+    with pytest.raises(error, match=r"coordinates\[1\]"):  # NaN and True were scales
+        contact_tolerance(1.0, bad)
+    assert contact_tolerance(-200.0, 3) == pytest.approx(200 * 1e-12)

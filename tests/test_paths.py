@@ -272,3 +272,11 @@ def test_shortcut_refuses_a_recheck_that_does_not_answer(verdict):
 def test_segments_clear_refuses_a_test_that_does_not_answer(answer):
     with pytest.raises(TypeError, match="test must"):
         segments_clear(answer, [S], [G])
+
+
+def test_a_path_the_test_refuses_is_named():
+    two = collision_test(scenarios.PATH_1.arm, scenarios.WORKSPACE)
+    with pytest.raises(ValueError, match=r"configurations of path \(3 joints\).*q must"):
+        dense_first_collision(two, np.zeros((2, 3)))
+    with pytest.raises(ValueError, match=r"configurations of p and q \(3 joints\)"):
+        segments_clear(two, np.zeros((1, 3)), np.zeros((1, 3)))
