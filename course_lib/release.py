@@ -509,14 +509,25 @@ class _PublishError(OSError):
         self.undone = undone
 
 
+def _keep(path: Path, copy_at: Path) -> None:
+    """Keep what ``path`` is (a file or a link, not followed) at ``copy_at`` too.
+
+    A second name for the same file where the file system allows it, else a copy.
+    """
+    try:
+        os.link(path, copy_at, follow_symlinks=False)
+    except (OSError, NotImplementedError):
+        shutil.copy2(path, copy_at, follow_symlinks=False)
+
+
 def _publish(tmp: Path, out: Path, rels: list[Path]) -> None:
     """Move the finished notebooks from ``tmp`` into ``out``, one atomic rename each.
 
     When ``out`` does not exist yet, the whole folder is renamed into place at once (after
     taking a folder's usual mode). Otherwise each notebook is renamed into real folders of
     ``out`` (``os.replace`` replaces a link at the target by the file; it never writes
-    through it); the file it replaces is first moved into ``tmp``, so that when a rename
-    fails, the ones made so far are undone and ``out`` is left as it was.
+    through it); the file it replaces is first kept in ``tmp``, so that when a rename fails,
+    the ones made so far are undone and ``out`` is left as it was.
     """
     if not os.path.lexists(out):
         missing = [p for p in out.parents if not os.path.lexists(p)]
@@ -546,9 +557,9 @@ def _publish(tmp: Path, out: Path, rels: list[Path]) -> None:
             if os.path.lexists(target):
                 _real_folders(tmp, replaced / rel.parent)
                 old = tmp / replaced / rel
-                os.replace(target, old)
+                _keep(target, old)
             done.append((target, old))
-            os.replace(tmp / rel, target)
+            os.replace(tmp / rel, target)  # the target is never missing, not even killed here
     except OSError as exc:
         undone = True
         for target, old in reversed(done):

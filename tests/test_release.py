@@ -896,7 +896,7 @@ def test_a_rename_that_fails_undoes_the_others_and_leaves_no_temporary_folder(
 
     def failing(src, dst, *args, **kwargs):
         calls.append(dst)
-        if len(calls) == 3 or new_out:  # the second notebook's move, or the folder's
+        if len(calls) == 3 or new_out:  # the third notebook's move, or the folder's
             raise PermissionError(13, "Permission denied", str(dst))
         return real(src, dst, *args, **kwargs)
 
@@ -1145,3 +1145,34 @@ def test_out_in_a_folder_that_is_not_ours_to_write_in_still_works(
     assert main([str(course), str(out)]) == 0, capsys.readouterr().err
     written = sorted(p.relative_to(out).as_posix() for p in out.rglob("*"))
     assert written == ["01_fixture.ipynb", "part2", "part2/02_fixture.ipynb"]  # no leftover
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork and SIGKILL")
+def test_a_release_killed_between_two_renames_leaves_every_notebook_whole(course, tmp_path):
+    out = tmp_path / "student"
+    assert main([str(course), str(out)]) == 0
+    old = {p: p.read_bytes() for p in out.rglob("*.ipynb")}
+    changed = fixture_notebook()
+    changed.cells.insert(1, new_markdown_cell("A new introduction."))
+    write(changed, course / "01_fixture.ipynb")
+    write(changed, course / "part2" / "02_fixture.ipynb")
+
+    def killed_after_the_first_rename() -> int:  # pragma: no cover - in a child
+        real = os.replace
+
+        def replace(src, dst, *args, **kwargs):
+            real(src, dst, *args, **kwargs)
+            os.kill(os.getpid(), signal.SIGKILL)
+
+        os.replace = replace
+        return main([str(course), str(out), "--force"])
+
+    code, text = in_a_child(killed_after_the_first_rename)
+    assert code == -signal.SIGKILL, text
+    now = {p: p.read_bytes() for p in out.rglob("*.ipynb")}
+    assert set(now) == set(old)  # none missing, none extra
+    first = nbformat.reads(now[out / "01_fixture.ipynb"].decode(), as_version=4)
+    assert first.cells[1].source == "A new introduction."  # the new version, whole
+    assert now[out / "part2" / "02_fixture.ipynb"] == old[out / "part2" / "02_fixture.ipynb"]
+    assert main([str(course), str(out), "--force"]) == 0  # and the next run finishes it
+    assert leftovers(tmp_path) == []
