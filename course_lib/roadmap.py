@@ -100,9 +100,25 @@ class Roadmap:
     )
 
     def __post_init__(self) -> None:
+        nodes = finite_array("nodes", self.nodes, "finite configurations, shape (N, d)")
+        if nodes.ndim != 2 or not 1 <= nodes.shape[1] <= 6:
+            raise ValueError(f"nodes must have shape (N, d), 1 <= d <= 6, got {nodes.shape}")
+        edges = _edge_array(self.edges, len(nodes))
+        if not callable(self.test):
+            raise TypeError(
+                f"test must be a collision test (a function of q), got {self.test!r:.80}"
+            )
+        for name, low in (("k", 1), ("draws", 0), ("edges_tested", 0)):
+            object.__setattr__(self, name, integer(name, getattr(self, name), low=low))
+        for name in ("samples", "seed"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, integer(name, getattr(self, name), low=0))
+        object.__setattr__(self, "radius", number("radius", self.radius, low=0, strict=True))
+        step = number("max_step_deg", self.max_step_deg, low=0, strict=True, unit="degrees")
+        object.__setattr__(self, "max_step_deg", step)
         # read-only for good: the memory is immutable bytes, the flag cannot be set back
-        object.__setattr__(self, "nodes", readonly(np.asarray(self.nodes, dtype=float)))
-        object.__setattr__(self, "edges", readonly(np.asarray(self.edges, dtype=np.intp)))
+        object.__setattr__(self, "nodes", readonly(nodes))
+        object.__setattr__(self, "edges", readonly(edges))
         tree = cKDTree(self.nodes, boxsize=TWO_PI) if len(self.nodes) else None
         object.__setattr__(self, "_tree", tree)
         codes = np.zeros(0, dtype=np.int64)
@@ -188,6 +204,24 @@ class Roadmap:
         pts = np.concatenate([self.nodes, np.stack(qs)])
         path = pts[order[::-1]]
         return PlanResult("reached", path, len(path) - 1)
+
+
+def _edge_array(edges: object, n: int) -> NDArray[np.intp]:
+    """``edges`` as an ``(E, 2)`` array of node indices in ``[0, n)``, or the error."""
+    rule = f"node index pairs, shape (E, 2), each index in [0, {n})"
+    if edges is None or isinstance(edges, (str, bytes, dict, set)):
+        raise TypeError(f"edges must be {rule}, got {type(edges).__name__}")
+    try:
+        arr = np.asarray(edges)
+    except (TypeError, ValueError):
+        raise TypeError(f"edges must be {rule}, got {type(edges).__name__}") from None
+    if arr.size == 0:
+        return np.zeros((0, 2), dtype=np.intp)
+    if arr.dtype.kind not in "iu":
+        raise TypeError(f"edges must be {rule}, got an array of dtype {arr.dtype}")
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.min() < 0 or arr.max() >= n:
+        raise ValueError(f"edges must be {rule}, got shape {arr.shape}")
+    return arr.astype(np.intp)
 
 
 def _candidates(tree: cKDTree, n: int, k: int, radius: float) -> NDArray[np.intp]:

@@ -298,3 +298,25 @@ def test_wrong_types_name_the_argument():
         build_roadmap(lambda q: "no", 2, samples=10)  # not one bool per configuration
     with pytest.raises(TypeError, match="test"):
         build_roadmap(lambda q: np.zeros(3, dtype=bool), 2, samples=10)
+
+
+def test_a_roadmap_made_by_hand_checks_its_fields_naming_them():
+    from course_lib.roadmap import Roadmap
+
+    free = lambda q: np.zeros(np.shape(q)[:-1], dtype=bool)  # noqa: E731
+    nodes = [[0.0, 0.0], [1.0, 1.0]]
+    good = Roadmap(nodes, [[0, 1]], free, 2, 1.0, 0.25, 2, 1)
+    assert good.edges.tolist() == [[0, 1]] and good.samples is None
+    for args, error, name in [
+        (("x", [[0, 1]], free, 2, 1.0, 0.25, 2, 1), TypeError, "nodes"),
+        (([[math.nan, 0.0]], [], free, 2, 1.0, 0.25, 2, 1), ValueError, "nodes"),
+        ((nodes, [[0, 2]], free, 2, 1.0, 0.25, 2, 1), ValueError, "edges"),
+        ((nodes, [[0.0, 1.0]], free, 2, 1.0, 0.25, 2, 1), TypeError, "edges"),
+        ((nodes, [[0, 1]], None, 2, 1.0, 0.25, 2, 1), TypeError, "test"),
+        ((nodes, [[0, 1]], free, 1.5, 1.0, 0.25, 2, 1), TypeError, "k"),
+        ((nodes, [[0, 1]], free, 2, "1", 0.25, 2, 1), TypeError, "radius"),
+        ((nodes, [[0, 1]], free, 2, 1.0, 0.0, 2, 1), ValueError, "max_step_deg"),
+        ((nodes, [[0, 1]], free, 2, 1.0, 0.25, None, 1), TypeError, "draws"),
+    ]:
+        with pytest.raises(error, match=name):
+            Roadmap(*args)
