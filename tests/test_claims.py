@@ -388,6 +388,23 @@ def test_04_the_three_paths():
     )
 
 
+def test_04_the_tip_passes_left_of_and_below_the_disc():
+    """PATH_1: 'In the room the tip first drops down the left side of the disc, then runs
+    right, below it, to the goal point; the elbow swings down towards the lower left on the
+    way, and neither link touches the disc.'; PATH_2 'goes down past the left of the disc and
+    then right, below it'; PATH_3: 'the tip again passes left of and below the disc.'"""
+    for name in NOTES:
+        s = scenarios.ALL[name]
+        path = descent(name).path
+        elbows, tips = s.arm.forward(path[:, 0], path[:, 1])
+        rel = tips - DISC.center
+        angle = np.degrees(np.unwrap(np.arctan2(rel[:, 1], rel[:, 0])))
+        assert angle[0] < 180 < 270 < angle[-1] and np.all(np.diff(angle) > -5), name
+        assert first_collision(s.arm, s.workspace, path) is None
+    elbows = P1.arm.forward(descent("PATH_1").path[:, 0], descent("PATH_1").path[:, 1])[0]
+    assert elbows[:, 0].min() < elbows[0, 0] - 5 and elbows[:, 1].min() < elbows[0, 1] - 5
+
+
 def test_04_exercise_2_rule_gives_the_same_paths_but_stops_sooner_on_the_trap():
     """'on PATH_1 to PATH_3 both rules give the same paths, but on LOCAL_MINIMUM the
     stricter exercise rule stops sooner.'"""
@@ -702,6 +719,23 @@ def test_07_the_bars():
     others = max(lengths07(n, p)[0] for n in NOTES for p in ("descent", "wave"))
     assert min(lengths07("LOCAL_MINIMUM", p)[0] for p in ("wave", "wrap")) > 2 * others
     assert lengths07("LOCAL_MINIMUM", "wrap")[0] < lengths07("LOCAL_MINIMUM", "wave")[0]
+    assert lengths07("PATH_1", "wave")[1] > lengths07("PATH_1", "descent")[1]
+
+
+def test_07_one_set_up_two_paths():
+    """'the descent (blue) ... curves round the tip of the obstacle's image, keeping a
+    distance from it where the repulsion acts. The wave-front (orange) ... climbs right along
+    the occupied cells'; 'the wave-front's tip trace hugs the disc ... and travels further;
+    the descent's keeps away from it.'"""
+    cs = P1.cspace()
+    free_distance = ndimage.distance_transform_edt(~cs.occupied)  # in cells
+    gaps = {}
+    for name, r in (("descent", descent("PATH_1")), ("wave", wave("PATH_1"))):
+        i, j = cs.cell_of(r.path)
+        tips = P1.arm.forward(r.path[:, 0], r.path[:, 1])[1]
+        gaps[name] = (free_distance[i, j].min(), np.linalg.norm(tips - DISC.center, axis=1).min())
+    assert gaps["wave"][0] == 1 and gaps["descent"][0] >= 3  # next to occupied cells, or not
+    assert gaps["wave"][1] < gaps["descent"][1]
     assert lengths07("PATH_1", "wave")[1] > lengths07("PATH_1", "descent")[1]
 
 
