@@ -21,6 +21,7 @@ Run ``python -m tools.mutation`` for the table, ``python -m tools.mutation --che
 
 from __future__ import annotations
 
+import ast
 import math
 import signal
 import time
@@ -43,10 +44,11 @@ ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = ROOT / "notebooks"
 SURVIVORS = Path(__file__).resolve().with_name("survivors.txt")
 
-#: Seconds a mutant may run on the whole input set before it counts as different (a
-#: mutant that never ends), and the check's own time budget while the tool runs.
-ORACLE_SECONDS = 3.0
-CHECK_SECONDS = 3.0
+#: A mutant may take this many times the model's time (and at least MIN_SECONDS) on the
+#: whole input set before it counts as different (a mutant that never ends); the check's
+#: time budget while the tool runs is as many times the model's check time.
+SLOWER = 10.0
+MIN_SECONDS = 1.0
 
 
 class _Timeout(BaseException):
@@ -121,9 +123,13 @@ def load_models(notebooks: Path = NOTEBOOKS) -> dict[str, Model]:
     for notebook, names in EXERCISES.items():
         nb = nbformat.read(notebooks / f"{notebook}.ipynb", as_version=4)
         ns = _namespace()
+        needed = _names_read(nb)
         for cell in nb.cells:
             meta = cell.metadata.get("nbgrader", {})
-            if cell.cell_type != "code" or not meta.get("solution"):
+            if cell.cell_type != "code":
+                continue
+            if not meta.get("solution"):
+                _run_set_up(cell.source, ns, needed)
                 continue
             grade_id = meta.get("grade_id")
             if grade_id in names:
@@ -133,6 +139,39 @@ def load_models(notebooks: Path = NOTEBOOKS) -> dict[str, Model]:
         if missing:
             raise ValueError(f"{notebook} has no solution cell for {', '.join(missing)}")
     return models
+
+
+def _names_read(nb: Any) -> set[str]:
+    """Every name the notebook's solution cells read."""
+    names: set[str] = set()
+    for cell in nb.cells:
+        if cell.cell_type == "code" and cell.metadata.get("nbgrader", {}).get("solution"):
+            tree = ast.parse(cell.source)
+            names |= {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+    return names
+
+
+def _run_set_up(source: str, ns: dict[str, Any], needed: set[str]) -> None:
+    """Run what an answer cell relies on from another cell: its imports, and the top-level
+    assignments of names the solutions read (nothing else: no figures, no explorers)."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:  # a cell of IPython magics
+        return
+    for stmt in tree.body:
+        if isinstance(stmt, (ast.Import, ast.ImportFrom)):
+            keep = True
+        elif isinstance(stmt, (ast.Assign, ast.AnnAssign)):
+            targets = stmt.targets if isinstance(stmt, ast.Assign) else [stmt.target]
+            bound = {n.id for t in targets for n in ast.walk(t) if isinstance(n, ast.Name)}
+            keep = bool(bound & needed)
+        else:
+            keep = False
+        if keep:
+            try:
+                exec(compile(ast.Module([stmt], []), "<set-up>", "exec"), ns)
+            except Exception:  # noqa: BLE001 - a set-up that needs more than this: skip it
+                continue
 
 
 def _fresh(x: Any) -> Any:
@@ -199,11 +238,13 @@ class Row:
     verdicts: list[Verdict] = field(default_factory=list)
 
 
-def _differs(oracle: Oracle, cases: list[Case], expected: list[Any], fn: Any) -> str:
+def _differs(
+    oracle: Oracle, cases: list[Case], expected: list[Any], fn: Any, seconds: float
+) -> str:
     """Why ``fn`` is told apart from the model ("" when it is not)."""
     agree = oracle.agree or (lambda m, g, c: same(m, g))
     try:
-        with _time_limit(ORACLE_SECONDS):
+        with _time_limit(seconds):
             for k, (case, want) in enumerate(zip(cases, expected)):
                 got = _outcome(fn, case)
                 if got is _RAISED or not agree(want, got, case):
@@ -228,7 +269,9 @@ def judge(model: Model, *, scale: float = 1.0, limit: int | None = None, seed: i
     oracle = ORACLES[model.name]
     cases = oracle.cases(np.random.default_rng(seed), scale)
     reference = model.compile()
+    began = time.perf_counter()
     expected = [_outcome(reference, c) for c in cases]
+    oracle_seconds = max(MIN_SECONDS, SLOWER * (time.perf_counter() - began))
     keep = [k for k, v in enumerate(expected) if v is not _RAISED]
     cases, expected = [cases[k] for k in keep], [expected[k] for k in keep]
     found = mutants(model.source, model.name)
@@ -237,8 +280,15 @@ def judge(model: Model, *, scale: float = 1.0, limit: int | None = None, seed: i
         found = [found[k] for k in sorted(pick)]
     check = getattr(checks, f"check_{model.name}")
     row = Row(model.name)
+    began = time.perf_counter()
+    try:
+        result = check(reference)
+    except checks.CheckFailed as exc:
+        result = exc.result
+    if not result.passed:
+        raise RuntimeError(f"the model answer of {model.name} does not pass its check: {result}")
     saved = harness.TIME_LIMIT
-    harness.TIME_LIMIT = CHECK_SECONDS
+    harness.TIME_LIMIT = max(MIN_SECONDS, SLOWER * (time.perf_counter() - began))
     try:
         for mutant in found:
             try:
@@ -246,7 +296,7 @@ def judge(model: Model, *, scale: float = 1.0, limit: int | None = None, seed: i
             except Exception:  # noqa: BLE001 - a mutant whose cell cannot even run
                 row.verdicts.append(Verdict(mutant, "invalid"))
                 continue
-            why = _differs(oracle, cases, expected, fn)
+            why = _differs(oracle, cases, expected, fn, oracle_seconds)
             if not why:
                 row.verdicts.append(Verdict(mutant, "equivalent"))
                 continue

@@ -374,7 +374,34 @@ def _find_trap(rng: np.random.Generator, scale: float) -> list[Case]:
 
 
 def _trap_agree(model: Any, got: Any, case: Case) -> bool:
-    return type(got) is type(model) and got == model
+    """Any trap the exercise allows: a plain Scenario in the course workspace, a task of its
+    own (a point or length moved by half a unit, or an elbow changed), start and goal free,
+    descent ending "local_minimum" and the wave-front reaching the goal."""
+    from course_lib.wavefront import wavefront_path
+
+    if type(got) is type(model) and got == model:
+        return True
+    given = scenarios.LOCAL_MINIMUM
+    if type(got) is not scenarios.Scenario or got.workspace != given.workspace:
+        return False
+    moved = max(
+        math.dist(got.start, given.start),
+        math.dist(got.goal, given.goal),
+        abs(got.arm.l1 - given.arm.l1),
+        abs(got.arm.l2 - given.arm.l2),
+        math.dist(got.arm.base, given.arm.base),
+    )
+    elbows = (got.start_elbow, got.goal_elbow) != (given.start_elbow, given.goal_elbow)
+    if moved < 0.5 and not elbows:
+        return False
+    try:
+        start, goal = got.start_q(), got.goal_q()
+    except ValueError:
+        return False
+    cs = got.cspace()
+    if not (cs.is_free(start) and cs.is_free(goal)):
+        return False
+    return got.descend(cs).status == "local_minimum" and wavefront_path(cs, start, goal).reached
 
 
 # ------------------------------------------------------------------------------------ 06
