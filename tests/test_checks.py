@@ -478,13 +478,20 @@ def test_descend_reference_is_the_library_descent_on_the_check_fields():
         assert np.allclose(ref.path, lib.path, rtol=0, atol=1e-12)
 
 
-def test_local_minimum_cases_have_both_verdicts_and_no_threshold_ties():
+def test_local_minimum_cases_have_both_verdicts_and_ties_only_where_exact():
     verdicts = set()
-    for _, path, step, window, progress in nb04._local_minimum_cases():
+    edges = {case[0] for case in nb04._edge_cases()}
+    for text, path, step, window, progress, _ in nb04._local_minimum_cases():
         verdict, net = nb04._is_local_minimum(path, step, window, progress)
         verdicts.add(verdict)
-        if net is not None:
-            assert abs(net - progress * window * step) > 1e-6
+        if net is None:
+            continue
+        threshold = progress * window * step
+        if text in edges and abs(net - threshold) <= 1e-6:
+            # a tie on purpose: every order of the product and the norm is exact there
+            assert net == threshold == progress * (step * window) == (progress * step) * window
+        else:
+            assert abs(net - threshold) > 1e-6, text
     assert verdicts == {True, False}
 
 

@@ -61,15 +61,16 @@ SOURCES: dict[str, str] = {}
 
 
 def _model_answers() -> dict[str, object]:
+    """The answers as the notebooks run them: answer cells, with the set-up they rely on."""
+    import sys
+
+    sys.path.insert(0, str(NOTEBOOKS.parent))
+    from tools.mutation import load_models
+
     models = {}
-    for notebook, names in EXERCISES.items():
-        nb = nbformat.read(NOTEBOOKS / f"{notebook}.ipynb", as_version=4)
-        ns = _namespace()
-        for cell in _solution_cells(nb):
-            SOURCES[cell.metadata.nbgrader.grade_id] = cell.source
-            exec(compile(cell.source, f"{notebook}:{cell.metadata.nbgrader.grade_id}", "exec"), ns)
-        for name in names:
-            models[name] = ns[name]
+    for name, model in load_models(NOTEBOOKS).items():
+        SOURCES[name] = model.source
+        models[name] = model.compile()
     return models
 
 

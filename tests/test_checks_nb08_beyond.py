@@ -187,8 +187,12 @@ def negative_wrap(cost, cell, occupied):
 
 def test_relax_right_answers_pass():
     assert check_relax(relax).passed
-    assert check_relax(in_place).passed
     assert check_relax(lambda c, x, o: relax(c, x, o).tolist()).passed
+
+
+def test_relax_changing_cost_in_place_fails():  # issue 20: the input is not the answer's
+    result = check_relax(in_place)
+    assert result.state == "failed" and "read-only" in result.message
 
 
 @pytest.mark.parametrize(

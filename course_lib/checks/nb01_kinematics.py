@@ -29,6 +29,31 @@ from .harness import (
 )
 
 
+def _frozen(a: Any) -> NDArray:
+    """A read-only copy of ``a``: an answer that changes its input in place raises there.
+
+    >>> _frozen([1.0, 2.0]).flags.writeable
+    False
+    """
+    out = np.array(a, copy=True)
+    out.flags.writeable = False
+    return out
+
+
+def _apart(got: float, expected: float) -> tuple[str, str]:
+    """Both numbers with enough digits to tell them apart (as :func:`num` when it can).
+
+    >>> _apart(109.94, 109.9), _apart(2.0, 3.0)
+    (('109.94', '109.9'), ('2', '3'))
+    """
+    a, b = num(got), num(expected)
+    digits = 4
+    while a == b and digits < 17:
+        digits += 2
+        a, b = f"{got:.{digits}g}", f"{expected:.{digits}g}"
+    return a, b
+
+
 def _tip(arm: Arm, alpha: Any, beta: Any) -> NDArray:
     return arm.forward(alpha, beta)[1]
 
@@ -191,7 +216,9 @@ def check_forward(forward: Callable[[Arm, Any, Any], Any]) -> str:
             f"for {arm_text(arm)} at alpha = {vec(a)}, beta = {vec(b)} rad"
             f" ({', '.join(f'({deg(x)}, {deg(y)})' for x, y in zip(a, b))})"
         )
-        value = run(forward, "forward", where, arm, a.copy(), b.copy(), forbidden=FORWARD_INVERSE)
+        value = run(
+            forward, "forward", where, arm, _frozen(a), _frozen(b), forbidden=FORWARD_INVERSE
+        )
         got = _as_pose_rows(value, len(a), where)
         expected = _pose(arm, a, b)
         scale = arm.l1 + arm.l2 + max(abs(arm.base[0]), abs(arm.base[1]))
@@ -363,7 +390,23 @@ def _ik_cases() -> list[tuple[Arm, float, float]]:
             x = round(arm.base[0] + d * math.cos(t), 3)
             y = round(arm.base[1] + d * math.sin(t), 3)
             cases.append((arm, x, y))
+    # on the edge of the reach (the outer circle, and the inner one), where rounding puts
+    # the cosine of beta just past 1 or -1 unless it is clamped
+    for l1, l2, base, radius, k in _IK_EDGES:
+        arm = Arm(l1, l2, base=base)
+        d = arm.reach[0] if radius == "inner" else arm.reach[1]
+        t = k * math.pi / 12
+        cases.append((arm, arm.base[0] + d * math.cos(t), arm.base[1] + d * math.sin(t)))
     return cases
+
+
+#: Targets on the edge of the reach: arm, which circle, and the direction in 15° steps.
+_IK_EDGES = [
+    (35.0, 35.0, (50.0, 10.0), "outer", 2),
+    (40.0, 25.0, (50.0, 50.0), "outer", 10),
+    (40.0, 25.0, (50.0, 50.0), "inner", 5),
+    (30.0, 45.0, (20.0, 30.0), "outer", 11),
+]
 
 
 def _ik_hits(arm: Arm, alpha: float, beta: float, target: NDArray, tol: float) -> bool:
@@ -388,6 +431,12 @@ def _same_angles(got: tuple[float, float], other: tuple[float, float]) -> bool:
 
 def _ik_raised_hint(arm: Arm, x: float, y: float, text: str) -> str:
     inner, outer = arm.reach
+    d = math.hypot(x - arm.base[0], y - arm.base[1])
+    if "raised" in text and min(abs(d - outer), abs(d - inner)) <= 1e-9 * outer:
+        return (
+            " The target is on the edge of the reach, where rounding can put the cosine of "
+            "beta just past 1 or -1: clamp it into [-1, 1] before taking a square root."
+        )
     if "raised" in text and not inner <= math.hypot(x, y) <= outer:
         return (
             " The target is in reach of the base but not of the origin: subtract the base "

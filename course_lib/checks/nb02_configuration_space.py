@@ -25,6 +25,7 @@ from .harness import (
     show,
     vec,
 )
+from .nb01_kinematics import _frozen
 
 
 def _line_distance(p: NDArray, q: NDArray, c: NDArray) -> float:
@@ -91,9 +92,9 @@ def check_segment_hits_circle(segment_hits_circle: Callable[..., Any]) -> str:
             segment_hits_circle,
             "segment_hits_circle",
             where,
-            pa.copy(),
-            qa.copy(),
-            ca.copy(),
+            _frozen(pa),
+            _frozen(qa),
+            _frozen(ca),
             r,
             forbidden=_SEGMENT_FORBIDDEN,
         )

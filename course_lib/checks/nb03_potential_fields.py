@@ -21,6 +21,7 @@ from .harness import (
     num,
     vec,
 )
+from .nb01_kinematics import _apart, _frozen
 
 
 def _u_rep(q: NDArray, qk: NDArray, eta: float, rho0: float) -> float:
@@ -82,7 +83,7 @@ def check_attractive_force(attractive_force: Callable[..., Any]) -> str:
     cases = _attractive_cases()
     for q, goal, zeta in cases:
         where = f"for q = {vec(q)}, goal = {vec(goal)}, zeta = {zeta:g}"
-        value = call(attractive_force, "attractive_force", where, q.copy(), goal.copy(), zeta)
+        value = call(attractive_force, "attractive_force", where, _frozen(q), _frozen(goal), zeta)
         got = as_point(value, "attractive_force", where, "a force vector of shape (2,)")
         expected = -zeta * (q - goal)
         if close(got, expected):
@@ -149,7 +150,7 @@ def check_repulsive_potential(repulsive_potential: Callable[..., Any]) -> str:
         rho = float(np.hypot(*(q - qk)))
         where = _repulsive_where(q, qk, rho, eta, rho0)
         value = call(
-            repulsive_potential, "repulsive_potential", where, q.copy(), qk.copy(), eta, rho0
+            repulsive_potential, "repulsive_potential", where, _frozen(q), _frozen(qk), eta, rho0
         )
         got = as_number(value, "repulsive_potential", where)
         expected = _u_rep(q, qk, eta, rho0)
@@ -165,8 +166,9 @@ def check_repulsive_potential(repulsive_potential: Callable[..., Any]) -> str:
             hint = " Square the bracket (1/rho - 1/rho0)."
         elif close(got, 0.5 * eta * (1 / rho**2 - 1 / rho0**2) ** 2):
             hint = " rho is the distance |q - qk| itself, not its square."
+        said, want = _apart(got, expected)
         raise Fail(
-            f"{where} your repulsive_potential returned {num(got)}; expected {num(expected)}"
+            f"{where} your repulsive_potential returned {said}; expected {want}"
             + (" (rho < rho0, so 0.5 * eta * (1/rho - 1/rho0)^2)." if inner and rho < rho0 else ".")
             + hint
         )
@@ -231,8 +233,8 @@ def _repulsive_force(repulsive_force: Callable[..., Any]) -> str:
             repulsive_force,
             "repulsive_force",
             where,
-            q.copy(),
-            qk.copy(),
+            _frozen(q),
+            _frozen(qk),
             eta,
             rho0,
             helpers={"repulsive_potential": _reference_potential},
@@ -252,8 +254,8 @@ def _repulsive_force(repulsive_force: Callable[..., Any]) -> str:
         elif close(got, 0.5 * expected):
             hint = (
                 " Yours is exactly half: that is the stray factor 1/2 in the notes' force "
-                "formula. The 2 from differentiating the square cancels the 1/2 of the "
-                "potential, so F = eta * (1/rho - 1/rho0) * (1/rho^2) * (q - qk) / rho."
+                "formula. Differentiate the potential yourself: the 2 that comes down from "
+                "the square cancels the potential's own 1/2."
             )
         elif close(got, -expected):
             hint = " Yours points towards the obstacle point; it must push away, along q - qk."

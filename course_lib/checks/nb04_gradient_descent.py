@@ -23,6 +23,7 @@ from .harness import (
     show,
     vec,
 )
+from .nb01_kinematics import _frozen
 
 
 def _step_cases() -> list[tuple[str, NDArray, NDArray, float]]:
@@ -177,7 +178,7 @@ def _zigzag(start: NDArray, steps: int, step: float) -> NDArray:
     return np.asarray(start, dtype=float) + step * np.stack([k, np.zeros(steps)], axis=-1)
 
 
-def _local_minimum_cases() -> list[tuple[str, NDArray, float, int, float]]:
+def _local_minimum_cases() -> list[tuple[str, NDArray, float, int, float, bool]]:
     s, w, m = 0.1, WINDOW, MIN_PROGRESS
     straight = _line((1.0, 1.0), (3, 4), 15, s)
     jiggle = np.concatenate([[[2.0, 2.0]], _zigzag(np.array([2.0, 2.0]), 15, s)])
@@ -199,7 +200,7 @@ def _local_minimum_cases() -> list[tuple[str, NDArray, float, int, float]]:
         [_line((1.0, 1.0), (0, 1), 20, tiny), _zigzag(np.array([1.0, 1.4]), 6, tiny)]
     )
     creep = np.concatenate([_line((0.0, 0.0), (1, 0), 10, s), np.linspace([1.0, 0], [1.4, 0], 11)])
-    return [
+    cases = [
         ("that goes straight for 15 steps", straight, s, w, m),
         ("that steps back and forth for 15 steps", jiggle, s, w, m),
         ("of only 5 steps, back and forth", short, s, w, m),
@@ -210,7 +211,41 @@ def _local_minimum_cases() -> list[tuple[str, NDArray, float, int, float]]:
         ("that goes straight for 20 steps, then back and forth for 6", jiggle5, tiny, 5, m),
         ("whose last 10 steps move 0.4 net", creep, s, w, m),
         ("whose last 10 steps move 0.4 net", creep, s, w, 0.5),
-    ] + _random_walks()
+    ]
+    cases = [c + (True,) for c in cases + _random_walks()]
+    return cases + _edge_cases()
+
+
+def _edge_cases() -> list[tuple[str, NDArray, float, int, float, bool]]:
+    """The edges of the rule: exactly ``window`` steps, a net move exactly at the threshold
+    (numbers exact in binary, so every order of the product agrees), and the exercise's
+    defaults (10, 0.3) left out of the call, where the library's (20, 0.1) differ."""
+    s = 0.1
+    exact = np.concatenate(
+        [_zigzag(np.array([0.0, 0.0]), 3, 0.25), np.linspace([0.0, 0.0], [1.0, 0.0], 9)]
+    )
+    just = np.linspace([0.0, 0.0], [0.5, 0.0], 9)
+    ten = np.concatenate([[[2.0, 2.0]], _zigzag(np.array([2.0, 2.0]), 10, s)])
+    steady = _line((0.0, 0.0), (1, 0), 12, 0.4 * s)
+    # net 0.24 over the last 10 steps (stuck) but 0.29 over the last 9 (moving at 0.27)
+    turn = np.concatenate(
+        [_line((-0.5, 0.0), (1, 0), 5, s), [[0.05, 0.0], [0.0, 0.0]]]
+        + [np.linspace([0.0, 0.0], [0.29, 0.0], 10)[1:]]
+    )
+    return [
+        ("whose last 8 steps move exactly 1 net", exact, 0.25, 8, 0.5, True),
+        ("of exactly 8 steps, moving 0.5 net", just, 0.25, 8, 0.5, True),
+        ("of exactly 10 steps, back and forth", ten, s, WINDOW, MIN_PROGRESS, False),
+        ("that moves 0.04 a step for 12 steps", steady, s, WINDOW, MIN_PROGRESS, False),
+        (
+            "whose last 10 steps move 0.24 net (the last 9 move 0.29)",
+            turn,
+            s,
+            WINDOW,
+            MIN_PROGRESS,
+            False,
+        ),
+    ]
 
 
 def _random_walks() -> list[tuple[str, NDArray, float, int, float]]:
@@ -259,7 +294,8 @@ def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
     True when the path has at least ``window`` steps and its net displacement over the last
     ``window`` steps, ``|path[-1] - path[-1 - window]|``, is less than
     ``min_progress * window * step`` (the rule of :func:`gradient_descent`). Judged on
-    synthetic paths (arrays of shape (M, 2)); the check passes all four arguments.
+    synthetic paths (arrays of shape (M, 2)), at the rule's edges too; some calls leave out
+    the defaults, which are the exercise's (10, 0.3), not the library's.
 
     Parameters
     ----------
@@ -284,8 +320,13 @@ def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
     need_function(is_local_minimum, "is_local_minimum")
     cases = _local_minimum_cases()
 
-    def where(case: tuple[str, NDArray, float, int, float]) -> str:
-        text, path, step, window, progress = case
+    def where(case: tuple[str, NDArray, float, int, float, bool]) -> str:
+        text, path, step, window, progress, passed = case
+        if not passed:
+            return (
+                f"for a path {text} ({len(path)} points) with step = {step:g} and the "
+                "defaults (window and min_progress not passed)"
+            )
         return (
             f"for a path {text} ({len(path)} points) with step = {step:g}, window = {window}, "
             f"min_progress = {progress:g}"
@@ -296,12 +337,12 @@ def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
         "is_local_minimum",
         cases,
         where,
-        lambda c: (c[1].copy(), c[2], c[3], c[4]),
+        lambda c: (_frozen(c[1]), c[2], c[3], c[4]) if c[5] else (_frozen(c[1]), c[2]),
         lambda value, w: as_bool(value, "is_local_minimum", w),
         forbidden=DESCENT,
     )
     for case, got in answers:
-        _, path, step, window, progress = case
+        _, path, step, window, progress, _ = case
         expected, net = _is_local_minimum(path, step, window, progress)
         if got == expected:
             continue
@@ -322,7 +363,7 @@ def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
 
 
 def _slip_rule(
-    case: tuple[str, NDArray, float, int, float],
+    case: tuple[str, NDArray, float, int, float, bool],
     back: Callable[[NDArray, int], NDArray] = lambda p, w: p[-1 - w],
     threshold: Callable[[float, int, float], float] = lambda s, w, m: m * w * s,
     measure: str = "net",
@@ -330,7 +371,7 @@ def _slip_rule(
     progress: float | None = None,
     enough: Callable[[int, int], bool] = lambda m, w: m - 1 >= w,
 ) -> bool:
-    _, path, step, w, m = case
+    _, path, step, w, m, _ = case
     w = w if window is None else window
     m = m if progress is None else progress
     if not enough(len(path), w):
@@ -344,6 +385,16 @@ def _slip_rule(
 
 
 _MINIMUM_SLIPS: list[tuple[Callable[[Any], Any], str]] = [
+    (
+        lambda c: _slip_rule(c, window=None if c[5] else 20, progress=None if c[5] else 0.1),
+        f"This exercise's defaults are window={WINDOW}, min_progress={MIN_PROGRESS}; the "
+        "library's (20, 0.1) are another rule.",
+    ),
+    (
+        lambda c: _slip_rule(c, enough=lambda m, w: m - 1 > w),
+        "A path of exactly window steps is long enough to judge: path[-1 - window] is its "
+        "first point.",
+    ),
     (
         lambda c: _slip_rule(c, threshold=lambda s, w, m: m * s),
         "The threshold is min_progress * window * step: you left window out of it.",
@@ -402,6 +453,20 @@ def _descend_fields() -> list[tuple[str, PotentialField, tuple[float, float], fl
     ]
 
 
+def _descend_edges() -> list[tuple[str, PotentialField, tuple[float, float], float, int]]:
+    """Where the stop rules' edges decide: a start exactly ``step`` from the goal, a step
+    that lands exactly ``step`` from it (exact in binary: pure attraction along an axis),
+    and a field whose force is exactly zero everywhere (stop without stepping)."""
+    cs = CSpace.from_occupancy(np.zeros((36, 36), dtype=bool))
+    pull = PotentialField(cs, goal=(4.0, 3.0), zeta=1.0, eta=0.0, rho0=0.5)
+    flat = PotentialField(cs, goal=(4.0, 3.0), zeta=0.0, eta=0.0, rho0=0.5)
+    return [
+        ("pure attraction to the goal (4, 3)", pull, (4.25, 3.0), 0.25, 50),
+        ("pure attraction to the goal (4, 3)", pull, (4.0, 4.0), 0.25, 50),
+        ("a flat field (zeta = eta = 0: the force is exactly zero)", flat, (1.0, 2.0), 0.1, 50),
+    ]
+
+
 @functools.lru_cache(maxsize=1)
 def _thin_wall_field() -> PotentialField:
     """A one-cell wall 0.01 rad before the goal: a step lands in it within step of the goal."""
@@ -425,6 +490,22 @@ _DESCEND_HINTS = {
 }
 
 
+def _edge_hint(field: PotentialField, ref: _Run) -> str:
+    """The rule whose edge decided the reference run's last stop ("" if none did)."""
+    q = ref.path[-1]
+    if ref.status == "local_minimum" and not np.any(np.asarray(field.force(q))):
+        return (
+            ' The force there is exactly zero: stop with "local_minimum" before stepping '
+            "(a zero force has no direction)."
+        )
+    gap = float(np.hypot(*(q - np.asarray(field.goal, dtype=float))))
+    if ref.status == "reached" and len(ref.path) > 1 and gap == ref.path_step:
+        return ' That point is exactly step from the goal: "reached" means |q - goal| <= step.'
+    if ref.status == "reached" and gap == ref.path_step:
+        return ' The start is exactly step from the goal: "reached" means |q - goal| <= step.'
+    return ""
+
+
 def _reference_step(q: NDArray, force: NDArray, step: float) -> NDArray:
     return _unit_step(np.asarray(q, dtype=float), np.asarray(force, dtype=float), step)
 
@@ -443,6 +524,7 @@ class _Run:
     status: str
     path: NDArray
     iterations: int
+    path_step: float = 0.0
 
 
 def _reference_descend(
@@ -457,7 +539,7 @@ def _reference_descend(
     goal = np.asarray(field.goal, dtype=float)
 
     def done(status: str) -> _Run:
-        return _Run(status, np.array(path), len(path) - 1)
+        return _Run(status, np.array(path), len(path) - 1, step)
 
     if np.hypot(*(q - goal)) <= step:
         return done("reached")
@@ -523,7 +605,7 @@ def check_descend(descend: Callable[..., Any]) -> str:
 
 
 def _descend(descend: Callable[..., Any]) -> str:
-    cases = _descend_fields()
+    cases = _descend_fields() + _descend_edges()
     for text, field, start, step, max_iters in cases:
         where = f"on {text} from start {vec(start)} with step = {step:g}, max_iters = {max_iters}"
         value = run(
@@ -531,7 +613,7 @@ def _descend(descend: Callable[..., Any]) -> str:
             "descend",
             where,
             field,
-            np.array(start),
+            _frozen(start),
             step,
             max_iters,
             forbidden=DESCENT,
@@ -574,16 +656,18 @@ def _descend(descend: Callable[..., Any]) -> str:
                 '"collision" before "reached": a configuration in an obstacle is a collision '
                 "even within step of the goal."
             )
+        edge = _edge_hint(field, ref)
         if status != ref.status:
             raise Fail(
                 f"{where} your descend stopped with {status!r} after {len(path_arr) - 1} "
                 f"steps; expected {ref.status!r} after {ref.iterations} steps."
-                + _DESCEND_HINTS.get(ref.status, "")
+                + (edge or _DESCEND_HINTS.get(ref.status, ""))
             )
         if path_arr.shape != ref.path.shape:
             raise Fail(
                 f"{where} your path has {len(path_arr)} points; expected {len(ref.path)}: the "
                 f"start and one point per step ({ref.iterations} steps, ending {ref.status!r})."
+                + edge
             )
         bad = np.flatnonzero(np.hypot(*(path_arr - ref.path).T) > 1e-6)
         if bad.size:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import Any
@@ -21,6 +22,7 @@ from .harness import (
     show,
     vec,
 )
+from .nb01_kinematics import _frozen
 from .nb04_gradient_descent import _descend_fields
 
 
@@ -29,6 +31,16 @@ def _grid_minima(pot: NDArray) -> list[tuple[int, int]]:
 
     low = ndimage.minimum_filter(pot, size=3, mode="constant", cval=np.inf)
     return [(int(i), int(j)) for i, j in np.argwhere(np.isfinite(pot) & (pot <= low))]
+
+
+def _strict_minima(pot: NDArray) -> set[tuple[int, int]]:
+    """The cells strictly lower than every in-grid Moore neighbour: the minima without ties."""
+    from scipy import ndimage
+
+    ring = np.ones((3, 3), dtype=bool)
+    ring[1, 1] = False
+    low = ndimage.minimum_filter(pot, footprint=ring, mode="constant", cval=np.inf)
+    return {(int(i), int(j)) for i, j in np.argwhere(np.isfinite(pot) & (pot < low))}
 
 
 def _minima_grids() -> list[tuple[str, NDArray]]:
@@ -51,12 +63,19 @@ def _minima_grids() -> list[tuple[str, NDArray]]:
     flat = np.full((5, 7), 4.0) + 0.1 * np.arange(7)
     flat[1:3, 1:3] = 1.0  # a 2 x 2 plateau: all four are minima (ties count)
     flat[4, 6] = flat[3, 6] = 0.5  # two tied minima at the edge
-    return [
+    grids = [
         ("a 6 x 6 test potential with a block of occupied (inf) cells", crafted),
         ("a 5 x 7 test potential with a flat 2 x 2 valley floor", flat),
         ("a smooth 24 x 24 test potential", bumps),
         ("the 36 x 36 field of a wall at alpha = 200° (occupied cells are inf)", pot),
     ]
+    # seeded small grids of a few levels (many ties) with occupied cells, 1 x 1 to 5 x 6
+    for k in range(6):
+        shape = (int(rng.integers(1, 6)), int(rng.integers(1, 7)))
+        small = rng.integers(0, 4, shape).astype(float)
+        small[rng.random(shape) < 0.2] = np.inf
+        grids.append((f"random test grid {k + 1} of shape {shape[0]} x {shape[1]}", small))
+    return grids
 
 
 def _lowest_neighbour(pot: NDArray, i: int, j: int) -> tuple[tuple[int, int], float]:
@@ -98,14 +117,21 @@ def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
     grids = _minima_grids()
     for text, pot in grids:
         where = f"for {text}"
-        value = run(grid_local_minima, "grid_local_minima", where, pot.copy())
+        value = run(grid_local_minima, "grid_local_minima", where, _frozen(pot))
         try:
-            got = {(int(i), int(j)) for i, j in value}
+            listed = [(int(i), int(j)) for i, j in value]
         except Exception:
             raise Fail(
                 f"your grid_local_minima returned {show(value)} {where}; expected a list of "
                 "cells (i, j)." + returned_none(value)
             ) from None
+        got = set(listed)
+        if len(got) != len(listed):
+            twice = next(c for c in listed if listed.count(c) > 1)
+            raise Fail(
+                f"{where} your grid_local_minima lists cell [{twice[0]}, {twice[1]}] "
+                f"{listed.count(twice)} times; list each local minimum once."
+            )
         expected = set(_grid_minima(pot))
         extra = sorted(got - expected)
         missing = sorted(expected - got)
@@ -133,7 +159,7 @@ def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
             tie = (
                 " It ties with that neighbour, and ties count: a minimum is no higher than "
                 "its neighbours."
-                if low == pot[i, j]
+                if low == pot[i, j] and got == _strict_minima(pot)
                 else ""
             )
             lead = (
@@ -146,6 +172,40 @@ def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
             + ("" if extra else tie)
         )
     return f"your grid_local_minima finds exactly the local minima of all {len(grids)} test grids."
+
+
+def _rebuilt(value: Any) -> Any:
+    """A course value rebuilt from its stored fields as the exact course type, numbers and
+    strings as exact built-ins, so that a subclass's overridden methods (a ``descend`` that
+    lies, an ``__eq__`` that is always true) play no part in the verdict.
+
+    >>> from course_lib import scenarios
+    >>> class Lying(type(scenarios.PATH_1)):
+    ...     def descend(self, *args, **kwargs):
+    ...         return None
+    >>> sc = _rebuilt(Lying(**vars(scenarios.PATH_1)))
+    >>> type(sc).__name__, sc == scenarios.PATH_1
+    ('Scenario', True)
+    """
+    from ..geometry import Circle, Rectangle, Workspace
+    from ..kinematics import Arm
+
+    for cls in (scenarios().Scenario, Arm, Workspace, Circle, Rectangle):
+        if isinstance(value, cls):
+            stored = object.__getattribute__(value, "__dict__")
+            fields = [f.name for f in dataclasses.fields(cls) if f.init]
+            return cls(**{name: _rebuilt(stored[name]) for name in fields})
+    if isinstance(value, (tuple, list)):
+        return tuple(_rebuilt(v) for v in value)
+    if isinstance(value, str):
+        return str.__str__(value)
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value) if isinstance(value, np.bool_) else value is True
+    if isinstance(value, (int, np.integer)):
+        return int(value) if isinstance(value, np.integer) else int.__int__(value)
+    if isinstance(value, (float, np.floating)):
+        return float.__float__(value)
+    return value
 
 
 #: Scenario fields that tune the planner without changing the task.
@@ -212,6 +272,14 @@ def check_find_trap(
             f"your find_trap returned {show(sc)}; expected a Scenario, e.g. "
             "scenarios.DEFAULT.with_(start=..., goal=...)." + returned_none(sc)
         )
+    try:
+        sc = _rebuilt(sc)  # judged by its fields only: a subclass's own methods do not count
+    except (TypeError, ValueError, KeyError) as exc:
+        raise Fail(
+            f"your find_trap returned a Scenario that cannot be rebuilt from its fields "
+            f"({clean(str(exc), 100)}); return a plain Scenario, e.g. from "
+            "scenarios.DEFAULT.with_(...)."
+        ) from None
     if sc.workspace != ws:
         raise Fail(
             "your scenario changes the workspace; keep the course's (scenarios.DEFAULT."

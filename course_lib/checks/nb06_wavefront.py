@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import builtins
+import math
+import re
+import types
+from collections import deque
 from collections.abc import Callable
 from typing import Any
 
@@ -15,27 +20,46 @@ from .harness import (
     returned_none,
     show,
 )
+from .nb01_kinematics import _frozen
 
-#: The small grid of the by-hand exercise of notebook 06 (True = obstacle).
-HAND_WAVE_OCCUPIED: NDArray[np.bool_] = np.array(
-    [
-        [0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 1, 0, 0],
-        [0, 0, 0, 1, 0, 0],
-        [1, 1, 0, 1, 0, 0],
-        [0, 1, 0, 0, 1, 1],
-        [1, 0, 0, 0, 1, 0],
-    ],
-    dtype=bool,
+#: The by-hand grid, row by row, as immutable bytes (the check rebuilds it from these).
+_HAND_WAVE_BYTES = bytes(
+    [0, 0, 0, 0, 0, 0]
+    + [0, 1, 1, 1, 0, 0]
+    + [0, 0, 0, 1, 0, 0]
+    + [1, 1, 0, 1, 0, 0]
+    + [0, 1, 0, 0, 1, 1]
+    + [1, 0, 0, 0, 1, 0]
 )
-HAND_WAVE_OCCUPIED.flags.writeable = False
+
+
+def _hand_wave_grid() -> NDArray[np.bool_]:
+    """The by-hand grid, read-only for good: its memory is a ``bytes`` object, so no view of
+    it can be made writeable again."""
+    return np.frombuffer(_HAND_WAVE_BYTES, dtype=bool).reshape(6, 6)
+
+
+#: The small grid of the by-hand exercise of notebook 06 (True = obstacle); read-only.
+HAND_WAVE_OCCUPIED: NDArray[np.bool_] = _hand_wave_grid()
 
 #: The goal cell ``(row, column)`` of :data:`HAND_WAVE_OCCUPIED`.
 HAND_WAVE_GOAL: tuple[int, int] = (2, 2)
 
 
-#: What the wave exercises may not call: the library's wave, or the notebook's worked one.
-_WAVE_FORBIDDEN = (*WAVE, "wave_by_hand")
+#: What the wave exercises may not call: the library's wave, the notebook's worked one, or
+#: a graph search of the library or scipy that does the labelling for them.
+_WAVE_FORBIDDEN = (
+    *WAVE,
+    "wave_by_hand",
+    "course_lib.weighted:grid_graph",
+    "course_lib.weighted:weighted_costs",
+    "scipy.sparse.csgraph:shortest_path",
+    "scipy.sparse.csgraph:dijkstra",
+    "scipy.sparse.csgraph:bellman_ford",
+    "scipy.sparse.csgraph:johnson",
+    "scipy.sparse.csgraph:breadth_first_order",
+    "scipy.sparse.csgraph:breadth_first_tree",
+)
 
 
 def _wave_grids() -> list[tuple[str, NDArray, tuple[int, int]]]:
@@ -54,12 +78,17 @@ def _wave_grids() -> list[tuple[str, NDArray, tuple[int, int]]]:
     g3 = np.zeros((6, 9), dtype=bool)
     g3[1:5, 4] = True  # a wall the wave passes round, or across the edges on the torus
     g3[0, 7] = g3[5, 1] = True
-    return [
-        ("the 6 x 6 grid of the by-hand exercise", np.array(HAND_WAVE_OCCUPIED), HAND_WAVE_GOAL),
+    grids = [
+        ("the 6 x 6 grid of the by-hand exercise", np.array(_hand_wave_grid()), (2, 2)),
         ("a 7 x 7 test grid", g1, (0, 0)),
         ("an 8 x 10 test grid", g2, (0, 0)),
         ("a 6 x 9 test grid", g3, (2, 1)),
     ]
+    # the goal in a corner: on the torus the wave steps off the last row and column at once
+    g4 = rng.random((5, 8)) < 0.25
+    g4[4, 7] = False
+    grids.append(("a 5 x 8 test grid with the goal in its last corner", g4, (4, 7)))
+    return grids
 
 
 def _as_grid(value: Any, shape: tuple[int, int], fname: str, where: str) -> NDArray:
@@ -184,16 +213,58 @@ def check_hand_wave(hand_wave: Callable[[], Any]) -> str:
     ('failed', True)
     """
     need_function(hand_wave, "hand_wave")
-    occ = np.array(HAND_WAVE_OCCUPIED)
-    expected = wave_labels(occ, HAND_WAVE_GOAL)
+    occ = np.array(_hand_wave_grid())
+    expected = wave_labels(occ, (2, 2))
     where = _hand_wave_text()
     value = run(hand_wave, "hand_wave", where, forbidden=_WAVE_FORBIDDEN)
     got = _as_grid(value, occ.shape, "hand_wave", where)
-    wrong = _first_wrong_wave_cell(got, expected, occ, HAND_WAVE_GOAL)
+    wrong = _first_wrong_wave_cell(got, expected, occ, (2, 2))
     if wrong:
         n = int(np.count_nonzero(got != expected))
         raise Fail(f"in your grid {wrong[:-1]} ({n} of {occ.size} cells differ).")
+    # the labels must be written in the function: run it again with nothing of the answer
+    # cell's own around it, so a grid computed at the top of the cell is not found
+    if getattr(hand_wave, "__defaults__", None) or getattr(hand_wave, "__kwdefaults__", None):
+        raise Fail(
+            "your hand_wave takes a default argument, made outside the function when it was "
+            "defined; write the labels in hand_wave itself, as a list of six rows."
+        )
+    alone = _on_its_own(hand_wave)
+    try:
+        again = run(alone, "hand_wave", where, forbidden=_WAVE_FORBIDDEN)
+    except Fail as exc:
+        name = re.search(r"NameError: name '(\w+)'", str(exc))
+        if name is None:
+            raise
+        raise Fail(
+            f"your hand_wave uses `{name.group(1)}`, which is made outside the function; "
+            "write the labels in hand_wave itself, as a list of six rows."
+        ) from None
+    if not np.array_equal(_as_grid(again, occ.shape, "hand_wave", where), expected):
+        raise Fail(
+            "your hand_wave returns another grid when called on its own; write the labels "
+            "in hand_wave itself, as a list of six rows."
+        )
     return "your hand-made wave-front grid is right in every cell."
+
+
+def _on_its_own(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """``fn`` with globals of its own (builtins and the notebooks' imports, nothing the
+    answer cell made) and no defaults or closure: what it returns is its own work."""
+    code = getattr(fn, "__code__", None)
+    if not isinstance(fn, types.FunctionType) or code is None or code.co_freevars:
+        return lambda: None  # not a plain function: it cannot show its own work
+    from .. import checks as course_checks
+
+    namespace = {
+        "__builtins__": builtins,
+        "__name__": "hand_wave",
+        "np": np,
+        "math": math,
+        "deque": deque,
+        "checks": course_checks,
+    }
+    return types.FunctionType(code, namespace, fn.__name__)
 
 
 @check("label_wavefront")
@@ -288,6 +359,12 @@ def _descend_wave_cases() -> list[tuple[str, NDArray, tuple[int, int], tuple[int
     # (row -1, the bottom row to numpy) is labelled one lower, so a missing 0 <= test shows
     open_grid = np.zeros((5, 6), dtype=bool)
     out.append(("an open 5 x 6 test grid", wave_labels(open_grid, (4, 0)), (4, 0), (0, 5)))
+    # the same for columns: from column 0, column -1 (the last) is one lower on the way
+    tall = np.zeros((6, 5), dtype=bool)
+    out.append(("an open 6 x 5 test grid", wave_labels(tall, (0, 4)), (0, 4), (5, 0)))
+    # more rows than columns: the path runs down to rows beyond the number of columns
+    narrow = np.zeros((8, 4), dtype=bool)
+    out.append(("an open 8 x 4 test grid", wave_labels(narrow, (7, 0)), (7, 0), (0, 3)))
     return out
 
 
@@ -322,7 +399,7 @@ def check_descend_wave(descend_wave: Callable[..., Any]) -> str:
         v0 = int(lab[start])
         where = f"for {text} (goal {goal}) from the start cell {start}, labelled {v0}"
         value = run(
-            descend_wave, "descend_wave", where, lab.copy(), start, forbidden=_WAVE_FORBIDDEN
+            descend_wave, "descend_wave", where, _frozen(lab), start, forbidden=_WAVE_FORBIDDEN
         )
         try:
             cells = [(int(i), int(j)) for i, j in value]

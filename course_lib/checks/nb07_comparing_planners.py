@@ -22,6 +22,7 @@ from .harness import (
     show,
     vec,
 )
+from .nb01_kinematics import _apart, _frozen
 
 
 def _joint_paths() -> list[tuple[str, NDArray]]:
@@ -122,7 +123,7 @@ def check_path_length_joint(path_length_joint: Callable[..., Any]) -> str:
     answers = []
     for text, path in cases:
         where = f"for the path {text}"
-        value = run(path_length_joint, "path_length_joint", where, path.copy())
+        value = run(path_length_joint, "path_length_joint", where, _frozen(path))
         answers.append((path, _as_travel(value, where)))
     for (text, path), (_, got) in zip(cases, answers):
         expected = _joint_travel(path)
@@ -175,6 +176,9 @@ def _workspace_cases() -> list[tuple[str, Arm, NDArray, int]]:
     ]
     walk = np.mod(np.cumsum(rng.normal(scale=0.3, size=(12, 2)), axis=0) + [6.0, 0.1], TWO_PI)
     cases.append(("of a 12-point random walk of big steps", other, walk, 7))
+    # substeps left out: the default is 1, the chord length between the samples
+    cases.append(("of a 12-point random walk of big steps", other, walk, None))
+    cases.append(("of one step of 90° in alpha", arm, quarter[[0, -1]], None))
     return cases
 
 
@@ -209,11 +213,15 @@ def check_path_length_workspace(path_length_workspace: Callable[..., Any]) -> st
     """
     need_function(path_length_workspace, "path_length_workspace")
     cases = _workspace_cases()
-    for text, arm_, path, substeps in cases:
-        where = f"for {arm_text(arm_)}, the path {text} and substeps = {substeps}"
-        value = run(
-            path_length_workspace, "path_length_workspace", where, arm_, path.copy(), substeps
-        )
+    for text, arm_, path, given in cases:
+        substeps = 1 if given is None else given
+        if given is None:
+            where = f"for {arm_text(arm_)}, the path {text} and substeps not passed (default 1)"
+            args: tuple[Any, ...] = (arm_, _frozen(path))
+        else:
+            where = f"for {arm_text(arm_)}, the path {text} and substeps = {substeps}"
+            args = (arm_, _frozen(path), substeps)
+        value = run(path_length_workspace, "path_length_workspace", where, *args)
         got = as_number(value, "path_length_workspace", where, "a length (a number)")
         expected = _tip_length(arm_, path, substeps)
         if close(got, expected, 100):
@@ -239,9 +247,12 @@ def check_path_length_workspace(path_length_workspace: Callable[..., Any]) -> st
             hint = " That is the joint-space length; measure the tip's path in the workspace."
         elif close(got, _tip_length(arm_, path * [1, -1], substeps), 100):
             hint = " Link 2 points along alpha - beta, not alpha + beta."
+        if given is None and not hint:
+            hint = " Without substeps given, the default substeps=1 applies."
+        said, want = _apart(got, expected)
         raise Fail(
-            f"{where} your path_length_workspace returned {num(got)}; the tip travels "
-            f"{num(expected)} units." + hint
+            f"{where} your path_length_workspace returned {said}; the tip travels "
+            f"{want} units." + hint
         )
     return f"your path_length_workspace is right for all {len(cases)} test paths and substeps."
 
@@ -359,6 +370,8 @@ def _better_planner(better_planner: Callable[[Any], Any], given: Any) -> str:
     for name, sc in runs:
         where = f"for {name}"
         value = run(better_planner, "better_planner", where, sc, helpers=_PLANNER_HELPERS)
+        if isinstance(value, str):
+            value = str.__str__(value)  # a str subclass's own __eq__ plays no part
         if not isinstance(value, str) or value not in ("descent", "wavefront", "neither"):
             raise Fail(
                 f"your better_planner returned {show(value)} {where}; expected one of the "

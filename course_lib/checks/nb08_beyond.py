@@ -22,6 +22,7 @@ from .harness import (
     returned_none,
     show,
 )
+from .nb01_kinematics import _frozen
 
 # --------------------------------------------------------------------------- shortcut step
 
@@ -49,6 +50,7 @@ def _shortcut_cases() -> list[tuple[str, NDArray, int, dict[int, set[int]], bool
         ("free to points 3 and 5 of 9 (not 4, not beyond 5)", _line_path(9), 1, {1: {3, 5}}, True),
         ("free to 2, 3 and 6 from point 0 of 7", _line_path(7), 0, {0: {2, 3, 6}}, True),
         ("from the last-but-one point", _line_path(5), 3, {}, True),
+        ("free to point 4 of 8 only (two ahead)", _line_path(8), 2, {2: {4}}, True),
         (
             "segment_free flags every segment, even the path's own next step",
             _line_path(6),
@@ -83,7 +85,7 @@ def check_shortcut_step(shortcut_step: Callable[..., Any]) -> str:
     for text, path, i, reach, steps in cases:
         oracle = _reach_oracle(reach, steps)
         where = f"for point {i} of a path of {len(path)} points where {text}"
-        value = call(shortcut_step, "shortcut_step", where, path.copy(), i, oracle)
+        value = call(shortcut_step, "shortcut_step", where, _frozen(path), i, oracle)
         if value is None and not steps:
             raise Fail(
                 f"{where} your shortcut_step returned None; expected {i + 1}. When no longer "
@@ -165,7 +167,33 @@ def _edge_cases() -> list[tuple[str, Callable, NDArray, NDArray, float]]:
         p = rng.uniform(0, TWO_PI, 2)
         q = p + rng.normal(scale=0.8, size=2)
         cases.append((f"random segment {k + 1} with max_step_deg=1", wide, p, q, 1.0))
+    s = math.radians(1.0)
+    cases += [
+        (
+            "a segment of 3.5 steps past a wall 1.05 steps wide",
+            _wall(0.5 + 0.05 * s, 0.5 + 1.1 * s),
+            np.array([0.5, 1.0]),
+            np.array([0.5 + 3.5 * s, 1.0]),
+            1.0,
+        ),
+        ("a segment backwards in both joints across a 3° wall", wide, *_ends(3.3, 2.0, 2.7, 1.5)),
+        ("a segment ending on a 0.6° wall", thin, *_ends(2.5, 1.0, 3.002, 1.0)),
+        ("a segment starting on a 0.6° wall", thin, *_ends(3.002, 1.0, 3.5, 1.0)),
+    ]
+    # seeded walls just wider than the step, anywhere, and segments in every direction
+    for k in range(6):
+        step = float(rng.choice([0.5, 1.0, 2.0]))
+        lo = float(rng.uniform(1.0, 5.0))
+        wall = _wall(lo, lo + math.radians(step) * float(rng.uniform(1.0, 1.4)))
+        p = np.array([lo + float(rng.uniform(-0.3, 0.3)), float(rng.uniform(0, TWO_PI))])
+        q = p + rng.normal(scale=0.3, size=2)
+        text = f"random segment {k + 5} near a wall a little wider than max_step_deg={step:g}"
+        cases.append((text, wall, p, q, step))
     return cases
+
+
+def _ends(a0: float, b0: float, a1: float, b1: float) -> tuple[NDArray, NDArray, float]:
+    return np.array([a0, b0]), np.array([a1, b1]), 1.0
 
 
 @check("edge_free")
@@ -191,26 +219,37 @@ def check_edge_free(edge_free: Callable[..., Any]) -> str:
     cases = _edge_cases()
     for text, test, p, q, step in cases:
         where = f"for {text} (p = {_pt(p)}, q = {_pt(q)} rad)"
-        value = call(edge_free, "edge_free", where, test, p.copy(), q.copy(), step)
+        value = call(edge_free, "edge_free", where, test, _frozen(p), _frozen(q), step)
         got = as_bool(value, "edge_free", where)
         expected = bool(segments_clear(test, p[None], q[None], max_step_deg=step)[0])
         if got == expected:
             continue
         ends_free = not bool(test(np.stack([p, q])).any())
         hint = ""
-        if got and ends_free:
+        if got == _long_way_free(test, p, q, step) and "0/360" in text:
+            hint = (
+                " The joints are periodic: wrap each difference q - p into "
+                "[-pi, pi) (the short way round) before you walk from p towards q."
+            )
+        elif got and ends_free:
             hint = (
                 " Both endpoints are free, but a point between them is not: test the points "
                 "along the segment, no more than max_step_deg apart."
             )
-        if "0/360" in text:
-            hint = (
-                " The joints are periodic: wrap each difference into [-pi, pi), "
-                "d = (q - p + pi) % (2 * pi) - pi, and walk p + t * d."
-            )
+        elif got:
+            end = "p" if bool(test(p[None])[0]) else "q"
+            hint = f" The end {end} itself collides: both ends count."
         state = "free" if expected else "not free"
         raise Fail(f"{where} your edge_free returned {got}; the segment is {state}." + hint)
     return f"your edge_free is right on all {len(cases)} segments, across 0/360° too."
+
+
+def _long_way_free(collides: Callable, p: NDArray, q: NDArray, max_step_deg: float) -> bool:
+    """What a walk from p to q without wrapping (the long way round) finds."""
+    d = np.asarray(q, dtype=float) - p
+    k = max(1, math.ceil(float(np.abs(d).max()) / math.radians(max_step_deg)))
+    t = np.linspace(0.0, 1.0, k + 1)[:, None]
+    return not bool(np.asarray(collides(p + t * d)).any())
 
 
 def _pt(p: NDArray) -> str:
@@ -232,6 +271,18 @@ def _relax_reference(cost: NDArray, cell: tuple[int, int], occupied: NDArray) ->
     return out
 
 
+def _wrapped_neighbours(cell: tuple[int, int], shape: tuple[int, ...]) -> set[tuple[int, int]]:
+    """The cells numpy reaches for the Moore neighbours of ``cell`` outside the grid (a
+    negative index wraps round; only those, as an index past the end raises)."""
+    i, j = cell
+    out = set()
+    for di, dj in ((di, dj) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj):
+        a, b = i + di, j + dj
+        if (a < 0 or b < 0) and a < shape[0] and b < shape[1]:
+            out.add((a % shape[0], b % shape[1]))
+    return out
+
+
 def _relax_cases() -> list[tuple[str, NDArray, tuple[int, int], NDArray]]:
     inf = math.inf
     occ = np.zeros((4, 5), dtype=bool)
@@ -250,7 +301,21 @@ def _relax_cases() -> list[tuple[str, NDArray, tuple[int, int], NDArray]]:
         ("cell (1, 1) with cost 3, some neighbours already cheaper", partly, (1, 1), occ),
         ("the corner cell (0, 0)", corner, (0, 0), occ),
         ("the corner cell (3, 4), next to a cheap cell", edge, (3, 4), occ),
-    ]
+    ] + _random_relax_cases()
+
+
+def _random_relax_cases() -> list[tuple[str, NDArray, tuple[int, int], NDArray]]:
+    """Seeded grids of mixed costs (inf and halves) and obstacles, edge cells included."""
+    rng = np.random.default_rng(803)
+    out = []
+    for k in range(4):
+        n, m = (int(v) for v in rng.integers(2, 6, 2))
+        cost = np.where(rng.random((n, m)) < 0.5, math.inf, rng.integers(0, 9, (n, m)) / 2)
+        occ = rng.random((n, m)) < 0.25
+        cell = (int(rng.integers(n)), int(rng.choice([0, m - 1]) if k % 2 else rng.integers(m)))
+        cost[cell], occ[cell] = float(rng.integers(0, 3)), False
+        out.append((f"cell {cell} of random {n} x {m} test grid {k + 1}", cost, cell, occ))
+    return out
 
 
 @check("relax")
@@ -260,7 +325,8 @@ def check_relax(relax: Callable[..., Any]) -> str:
     For each free Moore neighbour ``(a, b)`` of ``cell`` inside the grid (no wrap-around),
     the cost becomes ``min(cost[a, b], cost[cell] + length)`` with ``length`` 1 for a side
     step and ``sqrt(2)`` for a diagonal; nothing else changes. Occupied neighbours are left
-    alone. The new grid is returned (changing ``cost`` in place as well is fine).
+    alone. The new grid is returned as floats; ``cost`` and ``occupied`` are not changed
+    (the check hands them over read-only).
 
     Examples
     --------
@@ -281,7 +347,7 @@ def check_relax(relax: Callable[..., Any]) -> str:
     cases = _relax_cases()
     for text, cost, cell, occ in cases:
         where = f"for {text}"
-        value = call(relax, "relax", where, cost.copy(), cell, occ.copy())
+        value = call(relax, "relax", where, _frozen(cost), cell, _frozen(occ))
         try:
             got = np.asarray(value, dtype=float)
         except (TypeError, ValueError):
@@ -290,6 +356,13 @@ def check_relax(relax: Callable[..., Any]) -> str:
             raise Fail(
                 f"your relax returned {show(value)} {where}; expected the cost grid of shape "
                 f"{cost.shape}." + returned_none(value)
+            )
+        kind = np.asarray(value).dtype.kind
+        if kind in "biu":
+            raise Fail(
+                f"your relax returned an array of {np.asarray(value).dtype} {where}; costs are "
+                "floats (inf, and sqrt(2) for a diagonal, do not fit in an integer): build "
+                "the new grid with dtype float."
             )
         expected = _relax_reference(cost, cell, occ)
         if np.array_equal(np.isinf(got), np.isinf(expected)) and np.allclose(
@@ -304,9 +377,7 @@ def check_relax(relax: Callable[..., Any]) -> str:
         i, j = cell
         if occ[a, b]:
             hint = " That cell is occupied: leave obstacles alone."
-        elif max(abs(a - i), abs(b - j)) > 1 and (
-            a in (0, cost.shape[0] - 1) or b in (0, cost.shape[1] - 1)
-        ):
+        elif (a, b) in _wrapped_neighbours(cell, cost.shape):
             hint = (
                 " That cell is on the far side of the grid: a negative index wraps round in "
                 "numpy (cost[-1] is the last row); skip neighbours outside the grid."
