@@ -774,7 +774,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 )
             )
         except OSError as exc:
-            return _error(f"moving the student versions into {out} failed ({exc}); nothing moved")
+            return _error(f"making OUT_DIR {out} failed ({exc}); nothing was written")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     for rel, _, stats in released:
