@@ -114,6 +114,17 @@ def test_00_the_notes_points_read_as_angles_leave_the_room_read_as_tips_are_free
             assert not collides(p.arm, p.workspace, *q)
 
 
+def test_00_the_disc_bends_every_path_without_blocking_any():
+    """'the disc sits close to the tip's way between the notes' starts and goals, so it
+    bends every path without blocking any.'"""
+    for name in NOTES:
+        p = scenarios.ALL[name]
+        line = np.linspace(p.start_q(), p.goal_q(), 50)  # straight in joint space
+        assert first_collision(p.arm, p.workspace, line) is not None
+        assert first_collision(p.arm, Workspace(bounds=p.workspace.bounds), line) is None
+        assert wave(name).reached and descent(name).reached
+
+
 def test_00_model_answers():
     """Exercise 1: '`beta = -90°` ... prints the tip `[15. 45.]`'; Exercise 2: 'the tip at
     about `(2.2, 57.8)` ... 2.2 units from the left wall ... The arm's nearest point to the
@@ -947,6 +958,18 @@ def three_link():
     path = cs3.q_of(cells)
     short = paths.shortcut(path, partial(paths.dense_first_collision, test3))
     return test3, cs3, cells, path, short
+
+
+def test_08_the_three_link_task():
+    """'links of 30, 25 and 20 units on the same base'; 'from the tip at (20, 70) to (60,
+    40); ... the task also fixes the direction of the last link (120° at the start, −30° at
+    the goal).'"""
+    arm = arm3.ARM3
+    assert (arm.l1, arm.l2, arm.l3, arm.base) == (30, 25, 20, scenarios.DEFAULT.arm.base)
+    for q, tip, last in ((arm3.START3, (20, 70), 120), (arm3.GOAL3, (60, 40), -30)):
+        assert np.allclose(arm.forward(q)[-1], tip)
+        direction = math.degrees(q[0] - q[1] - q[2])  # each joint clockwise from the last
+        assert round((direction - last + 180) % 360 - 180) == 0
 
 
 def test_08_the_third_joint():
