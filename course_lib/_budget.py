@@ -173,7 +173,17 @@ def available_bytes() -> float:
     return float(max(0, min(room)))
 
 
-def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -> None:
+_HINT = "use a coarser resolution, or raise the budget with course_lib.set_memory_budget(mib)"
+
+
+def _mib(value: float) -> str:
+    """MiB for a message: ``1,024``, or ``3.5e+303`` past what digits can say shortly."""
+    return f"{value:,.0f}" if value < 1e9 else f"{value:.3g}"
+
+
+def check_memory(
+    what: str, nbytes: float, *, budget_mib: float | None = None, hint: str = _HINT
+) -> None:
     """Refuse, before allocating, a computation that needs more than the memory budget.
 
     Parameters
@@ -185,6 +195,9 @@ def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -
         The bytes it needs at its peak (an int, or a float for sizes past any int64).
     budget_mib : float, optional
         This call's budget in MiB; default the one :func:`set_memory_budget` set (512).
+    hint : str, optional
+        What to do instead, which ends the message; by default a coarser resolution or a
+        higher budget.
 
     Raises
     ------
@@ -206,16 +219,15 @@ def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -
     need = _real("nbytes", nbytes, "a number of bytes") / MIB
     if need > budget:
         raise MemoryBudgetError(
-            f"{what} needs {need:,.0f} MiB, more than the memory budget of {budget:,.0f} MiB; "
-            "use a coarser resolution, or raise the budget with "
-            "course_lib.set_memory_budget(mib)"
+            f"{what} needs {_mib(need)} MiB, more than the memory budget of {_mib(budget)} MiB; "
+            + hint
         )
 
 
 def _no_room(what: str, need: float, room: float) -> str:
     return (
-        f"{what} needs {need:,.0f} MiB, more than this machine can still give this process "
-        f"({room:,.0f} MiB: its free memory and its limits); use a coarser resolution"
+        f"{what} needs {_mib(need)} MiB, more than this machine can still give this process "
+        f"({_mib(room)} MiB: its free memory and its limits); use a coarser resolution"
     )
 
 
@@ -248,8 +260,8 @@ def allocating(what: str, nbytes: float, *, budget_mib: float | None = None) -> 
     except MemoryError:
         room = available_bytes() / MIB
         raise MemoryBudgetError(
-            f"{what} ran out of memory: it needs about {nbytes / MIB:,.0f} MiB and this "
-            f"machine can now give this process {room:,.0f} MiB; use a coarser resolution"
+            f"{what} ran out of memory: it needs about {_mib(nbytes / MIB)} MiB and this "
+            f"machine can now give this process {_mib(room)} MiB; use a coarser resolution"
         ) from None
 
 
@@ -387,8 +399,9 @@ def cached_bytes() -> int:
 def trim_caches() -> None:
     """Drop the least recently used entries of every cache until they fit the budget.
 
-    The most recently used entry stays (it was just made or asked for). Called by every
-    cache on a miss, and by whoever makes a cached value grow (a field's grid).
+    The most recently used entry stays (it was just made or asked for), and so does an entry
+    whose memory a newer one keeps alive anyway (the C-space under the newest field). Called
+    by every cache on a miss, and by whoever makes a cached value grow (a field's grid).
     """
     every, entries = _usage()
     total = sum(every.values())
@@ -396,11 +409,16 @@ def trim_caches() -> None:
     if total <= limit:
         return
     entries.sort(key=lambda e: e[0])
-    for _, cache, key, _ in entries[:-1]:
-        cache._entries.pop(key, None)
-        every, _ = _usage()
+    dropped = []
+    for _, cache, key, parts in entries[:-1]:
+        dropped.append((cache, key, cache._entries.pop(key), parts))
+        every = _usage()[0]
         if sum(every.values()) <= limit:
-            return
+            break
+    # an entry whose memory the ones left keep alive anyway costs nothing: it comes back
+    for cache, key, entry, parts in dropped:
+        if parts.keys() <= every.keys():
+            cache._entries[key] = entry
 
 
 def byte_cached(

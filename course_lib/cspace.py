@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._budget import check_memory
+from ._budget import allocating
 from ._constants import TWO_PI
 from ._validate import configurations, instance, number, readonly
 from .geometry import Workspace, contact_tolerance
@@ -121,7 +121,12 @@ class CSpace:
             if not np.all(np.isfinite(angles)):
                 raise ValueError(f"{name} must be finite")
             object.__setattr__(self, name, readonly(angles.astype(float)))
-        number("resolution_deg", self.resolution_deg, low=0, strict=True, unit="degrees")
+        r = number("resolution_deg", self.resolution_deg, low=0, strict=True, unit="degrees")
+        if not math.isclose(r, 360.0 / n, rel_tol=1e-9):
+            raise ValueError(
+                f"resolution_deg must be the spacing of the {n} x {n} grid, 360 / {n} = "
+                f"{360.0 / n:g} degrees, got {r:g}"
+            )
         instance("arm", self.arm, Arm)
         instance("workspace", self.workspace, Workspace)
 
@@ -134,15 +139,25 @@ class CSpace:
     ) -> CSpace:
         """A C-space from a given ``(N, N)`` bool grid (for hand-made and test grids).
 
+        Raises ``TypeError`` for a grid that is not bools or integers, ``ValueError`` for
+        integers other than 0 and 1 or a grid that is not square.
+
         Examples
         --------
         >>> cs = CSpace.from_occupancy(np.eye(4, dtype=bool))
         >>> cs.n, cs.resolution_deg
         (4, 90.0)
+        >>> CSpace.from_occupancy(np.full((4, 4), 2))
+        Traceback (most recent call last):
+        ...
+        ValueError: occupied must be a grid of bools (or 0/1), it holds 2
         """
         occ = np.asarray(occupied)
         if occ.dtype.kind not in "biu":
             raise TypeError(f"occupied must be a grid of bools (or 0/1), got dtype {occ.dtype}")
+        if occ.dtype.kind != "b" and occ.size and not np.all((occ == 0) | (occ == 1)):
+            bad = occ.reshape(-1)[np.flatnonzero((occ != 0) & (occ != 1))[0]]
+            raise ValueError(f"occupied must be a grid of bools (or 0/1), it holds {bad}")
         occ = occ.astype(bool)
         n = occ.shape[0] if occ.ndim == 2 else 0
         angles = np.arange(n) * (TWO_PI / max(n, 1))
@@ -282,48 +297,48 @@ def build_cspace(arm: Arm, workspace: Workspace, resolution_deg: float = 1.0) ->
     instance("arm", arm, Arm)
     instance("workspace", workspace, Workspace)
     n = grid_size(resolution_deg)
-    check_memory(f"build_cspace at {resolution_deg:g} deg ({n} x {n} cells)", 3 * n * n)
-    angles = np.arange(n) * (TWO_PI / n)
-    base = np.asarray(arm.base)
-    elbows = base + arm.l1 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    link1 = workspace.segment_collides(base, elbows)
+    with allocating(f"build_cspace at {resolution_deg:g} deg ({n} x {n} cells)", 3 * n * n):
+        angles = np.arange(n) * (TWO_PI / n)
+        base = np.asarray(arm.base)
+        elbows = base + arm.l1 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        link1 = workspace.segment_collides(base, elbows)
 
-    occupied = np.ones((n, n), dtype=bool)
-    rows = np.flatnonzero(~link1)
-    # Link 2 of row i can only reach an obstacle whose bounding circle is within l2 of the
-    # elbow; other (row, obstacle) pairs are skipped.
-    near = [
-        np.hypot(*(elbows - np.asarray(c)).T) <= arm.l2 + r
-        for c, r in (ob.bounding_circle for ob in workspace.obstacles)
-    ]
-    # the box with the same contact tolerance as Workspace.segment_collides
-    tol = contact_tolerance(*workspace.bounds)
-    xmin, xmax, ymin, ymax = np.add(workspace.bounds, (-tol, tol, -tol, tol))
-    # alpha_i - beta_j = (i - j) d, so link 2's direction is a table look-up, not trig: row
-    # n - 1 - i of these windows over the reversed, doubled table holds (i - j) mod n, j = 0..
-    l2_cos, l2_sin = (
-        np.lib.stride_tricks.sliding_window_view(np.tile(arm.l2 * f(angles), 2)[::-1], n)
-        for f in (np.cos, np.sin)
-    )
-    block = max(1, _CHUNK_CELLS // n)
-    for start in range(0, rows.size, block):
-        r = rows[start : start + block]
-        e = elbows[r][:, None, :]
-        tx = e[..., 0] + l2_cos[n - 1 - r]
-        ty = e[..., 1] + l2_sin[n - 1 - r]
-        # the elbow is inside the (convex) box, so link 2 is inside exactly when the tip is
-        occ = (tx < xmin) | (tx > xmax) | (ty < ymin) | (ty > ymax)
-        for ob, near_ob in zip(workspace.obstacles, near):
-            sub = np.flatnonzero(near_ob[r])
-            if sub.size == 0:
-                continue
-            occ[sub] |= ob.segment_hits(e[sub], np.stack([tx[sub], ty[sub]], axis=-1))
-        occupied[r] = occ
-    return CSpace(
-        occupied=occupied,
-        alphas=angles,
-        betas=angles.copy(),
-        resolution_deg=360.0 / n,
-        arm=arm,
-        workspace=workspace,
-    )
+        occupied = np.ones((n, n), dtype=bool)
+        rows = np.flatnonzero(~link1)
+        # Link 2 of row i can only reach an obstacle whose bounding circle is within l2 of the
+        # elbow; other (row, obstacle) pairs are skipped.
+        near = [
+            np.hypot(*(elbows - np.asarray(c)).T) <= arm.l2 + r
+            for c, r in (ob.bounding_circle for ob in workspace.obstacles)
+        ]
+        # the box with the same contact tolerance as Workspace.segment_collides
+        tol = contact_tolerance(*workspace.bounds)
+        xmin, xmax, ymin, ymax = np.add(workspace.bounds, (-tol, tol, -tol, tol))
+        # alpha_i - beta_j = (i - j) d, so link 2's direction is a table look-up, not trig: row
+        # n - 1 - i of these windows over the reversed, doubled table holds (i - j) mod n, j = 0..
+        l2_cos, l2_sin = (
+            np.lib.stride_tricks.sliding_window_view(np.tile(arm.l2 * f(angles), 2)[::-1], n)
+            for f in (np.cos, np.sin)
+        )
+        block = max(1, _CHUNK_CELLS // n)
+        for start in range(0, rows.size, block):
+            r = rows[start : start + block]
+            e = elbows[r][:, None, :]
+            tx = e[..., 0] + l2_cos[n - 1 - r]
+            ty = e[..., 1] + l2_sin[n - 1 - r]
+            # the elbow is inside the (convex) box, so link 2 is inside exactly when the tip is
+            occ = (tx < xmin) | (tx > xmax) | (ty < ymin) | (ty > ymax)
+            for ob, near_ob in zip(workspace.obstacles, near):
+                sub = np.flatnonzero(near_ob[r])
+                if sub.size == 0:
+                    continue
+                occ[sub] |= ob.segment_hits(e[sub], np.stack([tx[sub], ty[sub]], axis=-1))
+            occupied[r] = occ
+        return CSpace(
+            occupied=occupied,
+            alphas=angles,
+            betas=angles.copy(),
+            resolution_deg=360.0 / n,
+            arm=arm,
+            workspace=workspace,
+        )

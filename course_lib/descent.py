@@ -268,12 +268,15 @@ def _stop(
 
 
 def _check_buffers(field: PotentialField, k: int, opts: DescentOptions, progress: bool) -> None:
-    pieces = 2 * _crossings(opts.step * (1 + 1e-9), field.cspace.step) + 1
-    window = opts.window
+    # in floats: a step of 1e300 rad crosses more cells than any integer says shortly
+    pieces = 2.0 * (math.floor(opts.step * (1 + 1e-9) / field.cspace.step) + 2) + 1
+    positions = opts.window + 1 if progress else 0
+    swept = f"{pieces:,.0f}" if pieces < 1e9 else f"{pieces:.3g}"
     check_memory(
-        f"the descent's buffers ({k:,} starts, a progress window of "
-        f"{window + 1 if progress else 0:,} positions, {pieces} swept pieces per step)",
-        8 * k * (2 * (window + 1) * progress + 8 * pieces + 12),
+        f"the descent's buffers ({k:,} starts, {positions:,} positions each, {swept} swept "
+        f"pieces per step of {opts.step:g} rad)",
+        8.0 * k * (2 * positions + 8 * pieces + 12),
+        hint="use a shorter step, fewer starts or a smaller window",
     )
 
 

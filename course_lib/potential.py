@@ -179,8 +179,7 @@ def geometry_nbytes(cspace: CSpace) -> int:
             total += int(shared[key].nbytes)
     if shared.get("tree") is not None:
         total += _TREE_BYTES * int(shared["tree"].n)
-    total += 100 * sum(len(found) + 1 for found in shared.get("candidates", {}).values())
-    return total
+    return total + 100 * shared.get("candidate_count", 0)  # about 100 bytes a float pair
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -414,8 +413,10 @@ class PotentialField:
         cells = self._shared("candidates", dict)
         found = cells.get((i, j))
         if found is None:
+            shared = _GEOMETRY[self.cspace]
             if len(cells) >= _CANDIDATE_CELLS:
                 cells.clear()
+                shared["candidate_count"] = 0
             cs = self.cspace
             tree = self._tree
             assert tree is not None  # there are obstacle points (checked by the caller)
@@ -424,6 +425,7 @@ class PotentialField:
             ks = tree.query_ball_point((float(cs.alphas[i]), float(cs.betas[j])), reach)
             found = [tuple(p) for p in self.obstacle_points[sorted(ks)].tolist()]
             cells[(i, j)] = found
+            shared["candidate_count"] = shared.get("candidate_count", 0) + len(found) + 1
         return found
 
     @property

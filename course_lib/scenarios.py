@@ -26,6 +26,12 @@ C-space and stalls there, while the wave-front goes round it (``wrap=False``; 10
 with ``wrap=True``).
 
 The tests in ``tests/test_scenarios.py`` re-check these outcomes.
+
+:meth:`Scenario.cspace` and :meth:`Scenario.field` cache what they build (16 C-spaces, 32
+fields), within a total of bytes shared with the library's other caches: 512 MiB unless
+changed with :func:`set_cache_budget` (``cache_budget()`` reads it); the least recently used
+entries go first. Together with one computation at the memory budget (also 512 MiB) and a
+notebook's own use, that fits a 2 GB kernel.
 """
 
 from __future__ import annotations
@@ -33,19 +39,19 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ._budget import byte_cached, cache_budget, set_cache_budget
 from ._constants import AGGREGATES, ELBOWS
 from ._validate import choice, instance, number, pair
 from .cspace import CSpace, build_cspace, grid_size
 from .descent import gradient_descent
 from .geometry import Circle, Workspace
 from .kinematics import Arm
-from .potential import PotentialField
+from .potential import PotentialField, geometry_nbytes
 from .result import PlanResult
 
 __all__ = [
@@ -58,18 +64,35 @@ __all__ = [
     "PATH_3",
     "LOCAL_MINIMUM",
     "ALL",
+    "cache_budget",
+    "set_cache_budget",
 ]
 
 Elbow = Literal["up", "down"]
 
 
-@lru_cache(maxsize=16)
+def _cspace_parts(cs: CSpace) -> dict[int, int]:
+    """The memory a cached C-space keeps alive: its arrays and what every field over it
+    shares (obstacle points, KD-tree, distances), for the cache budget."""
+    own = cs.occupied.nbytes + cs.alphas.nbytes + cs.betas.nbytes
+    return {id(cs): own + geometry_nbytes(cs)}
+
+
+def _field_parts(field: PotentialField) -> dict[int, int]:
+    """The memory a cached field keeps alive: its grid, once computed, and its C-space."""
+    grid = field._cache.get("grid", ())
+    return {id(field): sum(a.nbytes for a in grid), **_cspace_parts(field.cspace)}
+
+
+# Both caches count their bytes against the cache budget of course_lib._budget (512 MiB by
+# default, set_cache_budget), besides their number of entries.
+@byte_cached(_cspace_parts, maxsize=16)
 def _cspace(arm: Arm, workspace: Workspace, resolution_deg: float) -> CSpace:
     # build_cspace is deterministic and CSpace is read-only, so one copy serves everyone.
     return build_cspace(arm, workspace, resolution_deg)
 
 
-@lru_cache(maxsize=32)
+@byte_cached(_field_parts, maxsize=32)
 def _field(
     cspace: CSpace,
     goal: tuple[float, float],

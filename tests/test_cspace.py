@@ -249,6 +249,31 @@ def test_bad_arguments_are_refused():
         CSpace.from_occupancy(np.zeros((3, 4), dtype=bool))
 
 
+@pytest.mark.parametrize("grid", [np.full((4, 4), 2), np.array([[0, 1], [-1, 0]]), np.eye(3) * 7])
+def test_from_occupancy_takes_only_bools_or_zeros_and_ones(grid):
+    # np.full((4, 4), 2) was taken as "all occupied"
+    if grid.dtype.kind == "f":
+        with pytest.raises(TypeError, match="occupied must be a grid of bools"):
+            CSpace.from_occupancy(grid)
+        return
+    with pytest.raises(ValueError, match=r"occupied must be a grid of bools \(or 0/1\), it holds"):
+        CSpace.from_occupancy(grid)
+    assert (
+        CSpace.from_occupancy(np.eye(4, dtype=int)).occupied.tolist()
+        == np.eye(4, dtype=bool).tolist()
+    )
+
+
+@pytest.mark.parametrize("resolution", [1.0, 45.0, 90.0 * (1 + 1e-6)])
+def test_a_cspace_refuses_a_resolution_that_is_not_its_grids(resolution):
+    # CSpace(occupied 4 x 4, resolution_deg=1.0) was accepted: a 90-degree grid said 1 degree
+    cs = CSpace.from_occupancy(np.eye(4, dtype=bool))
+    with pytest.raises(ValueError, match=r"resolution_deg must be the spacing of the 4 x 4 grid"):
+        CSpace(cs.occupied, cs.alphas, cs.betas, resolution, cs.arm, cs.workspace)
+    same = CSpace(cs.occupied, cs.alphas, cs.betas, 90.0 * (1 + 1e-12), cs.arm, cs.workspace)
+    assert same.n == 4
+
+
 # ---- one rule for exact contact (issue 10) --------------------------------------------------
 
 

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from course_lib import CSpace
+from course_lib import CSpace, MemoryBudgetError
 from course_lib.descent import (
     DEFAULT_MIN_PROGRESS,
     DEFAULT_WINDOW,
@@ -344,18 +344,25 @@ def test_window_longer_than_max_iters_allocates_nothing_and_never_fires() -> Non
 
 
 def test_descent_buffers_over_the_budget_are_refused_before_allocating() -> None:
-    from course_lib._validate import MemoryBudgetError
-
     field = open_field()
     with pytest.raises(MemoryBudgetError, match="MiB"):
         gradient_descent(field, (4.0, 5.0), 0.1, max_iters=10**9, window=10**9)
-    with pytest.raises(MemoryBudgetError, match="progress window"):
+    with pytest.raises(MemoryBudgetError, match="100,000 starts, 2,001 positions each"):
         descent_outcomes(field, np.full((100_000, 2), 4.0), 0.1, window=2_000)
 
 
+@pytest.mark.parametrize("step", [1e300, 1e30, 1e12])
+def test_a_huge_step_is_refused_in_one_short_sentence(step: float) -> None:
+    # the swept pieces of a step of 1e300 rad were a 300-digit integer: a 927-character message
+    with pytest.raises(MemoryBudgetError) as caught:
+        gradient_descent(open_field(), (4.0, 5.0), step)
+    message = str(caught.value)
+    assert len(message) < 240 and message.count(". ") == 0 and message.endswith("window")
+    assert f"per step of {step:g} rad" in message and "use a shorter step" in message
+
+
 def test_basin_map_respects_the_memory_budget() -> None:
-    from course_lib import basin_map
-    from course_lib._validate import MemoryBudgetError, set_memory_budget
+    from course_lib import basin_map, set_memory_budget
 
     old = set_memory_budget(0.01)
     try:
