@@ -1,15 +1,145 @@
-"""Checks of notebook 05 (course_lib/checks/nb05_local_minima.py): duplicated cells, the
-ties hint only for a slip about ties, and a returned Scenario judged by its fields."""
+"""Checks of notebook 05 (course_lib/checks/nb05_local_minima.py): the model answer's wrong
+neighbours of the catalogue, each failing with the hint that names its slip, the soundness
+of the check's cases, and the slips of issue 20."""
 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
+import pytest
+from helpers import (
+    MODELS,
+    assert_message_is_plain,
+    check_of,
+)
 from scipy import ndimage
 
 from course_lib import checks, scenarios
+from course_lib.checks import EXERCISES
+from course_lib.geometry import Circle, Workspace
 from course_lib.scenarios import Scenario
+
+
+def _minima(potential, footprint=None, mode="constant", strict=False, finite=True):
+    if footprint is None:
+        footprint = np.ones((3, 3), dtype=bool)
+    if strict:
+        footprint = footprint.copy()
+        footprint[1, 1] = False
+    low = ndimage.minimum_filter(potential, footprint=footprint, mode=mode, cval=np.inf)
+    keep = (potential < low) if strict else (potential <= low)
+    if finite:
+        keep &= np.isfinite(potential)
+    return [tuple(int(v) for v in c) for c in np.argwhere(keep)]
+
+
+def grid_local_minima_four(potential):
+    return _minima(potential, footprint=np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool))
+
+
+def grid_local_minima_wrap(potential):
+    return _minima(potential, mode="wrap")
+
+
+def grid_local_minima_with_inf(potential):
+    return _minima(potential, finite=False)
+
+
+def grid_local_minima_strict(potential):
+    return _minima(potential, strict=True)
+
+
+def grid_local_minima_interior_only(potential):
+    n, m = potential.shape
+    return [(i, j) for i, j in _minima(potential) if 0 < i < n - 1 and 0 < j < m - 1]
+
+
+def _lm():
+    return scenarios.LOCAL_MINIMUM
+
+
+def find_trap_reaches():
+    return scenarios.PATH_1
+
+
+def find_trap_given():
+    return scenarios.PATH_2.with_(goal_elbow="down")
+
+
+def find_trap_other_workspace():
+    return _lm().with_(workspace=Workspace())
+
+
+def find_trap_gain_only():
+    return _lm().with_(eta=0.02)
+
+
+def find_trap_one_ulp():
+    return _lm().with_(start=(30.0, math.nextafter(80.0, 81.0)))
+
+
+def find_trap_grid_only():
+    return _lm().with_(resolution_deg=1.0)
+
+
+def find_trap_not_a_scenario():
+    return (30, 80)
+
+
+# name -> [(wrong answer, words its message must contain), ...]
+WRONG: dict[str, list[tuple[object, str]]] = {
+    "grid_local_minima": [
+        (grid_local_minima_four, "all 8 Moore neighbours count"),
+        (grid_local_minima_wrap, "does not wrap"),
+        (grid_local_minima_with_inf, "occupied (potential inf)"),
+        (grid_local_minima_strict, "ties count"),
+        (grid_local_minima_interior_only, "an edge cell has fewer neighbours"),
+    ],
+    "find_trap": [
+        (find_trap_reaches, "ends 'reached'"),
+        (find_trap_given, "LOCAL_MINIMUM itself"),
+        (find_trap_other_workspace, "changes the workspace"),
+        (find_trap_gain_only, "with only eta changed"),
+        (find_trap_grid_only, "with only resolution_deg changed"),
+        (find_trap_one_ulp, "by less than 0.5 units"),
+        (find_trap_not_a_scenario, "expected a Scenario"),
+    ],
+}
+CATALOGUE = [(name, k) for name in WRONG for k in range(len(WRONG[name]))]
+
+
+def test_the_catalogue_covers_every_exercise_with_five_distinct_wrong_answers():
+    assert sorted(WRONG) == sorted(EXERCISES["05_local_minima"])
+    for name, wrongs in WRONG.items():
+        assert len({fn for fn, _ in wrongs}) == len(wrongs) >= 5, name
+
+
+@pytest.mark.parametrize(("name", "k"), CATALOGUE)
+def test_a_wrong_answer_fails_with_the_hint_naming_its_slip(name, k):
+    wrong, words = WRONG[name][k]
+    result = check_of(name)(wrong)
+    assert result.state == "failed", f"{wrong.__name__}: {result}"
+    assert words in result.message, f"{wrong.__name__}: {result.message}"
+    assert "check itself failed" not in result.message, result.message
+    assert "bug in course_lib" not in result.message, f"{wrong.__name__}: {result}"
+    assert_message_is_plain(result)
+
+
+def test_find_trap_follows_the_instructors_scenario_and_workspace():
+    mine = scenarios.PATH_1.with_(goal_elbow="down")
+    r = checks.check_find_trap(lambda: mine, scenario=mine)
+    assert r.state == "failed" and "the set-up you were given itself" in r.message
+    assert checks.check_find_trap(lambda: scenarios.LOCAL_MINIMUM, scenario=mine).passed
+    other = Workspace(obstacles=[Circle((40.0, 60.0), 9.0)])
+    r = checks.check_find_trap(MODELS["find_trap"], workspace=other)
+    assert "changes the workspace" in r.message
+
+
+# --------------------------------------------------------------------------------------
+# The slips of issue 20
+# --------------------------------------------------------------------------------------
 
 
 def grid_local_minima_twice(potential):
