@@ -222,3 +222,35 @@ def test_step_counts_are_made_in_floats_and_bounded():
     with pytest.raises(ValueError, match="the limit is 10"):
         V.step_counts("max_step_deg", np.radians([10.0]), 1.0, limit=10)  # 11 points
     assert V.step_counts("max_step_deg", np.radians([9.0]), 1.0, limit=10).tolist() == [9]
+
+
+# Issue 24: TWO_PI is defined once, in _constants; arm3.py and paths.py defined it again.
+
+# Modules that still define their own (their owners replace it by the import; must shrink).
+OWN_TWO_PI_TODAY = {"roadmap.py", "plotting/three_link.py"}
+
+
+def test_two_pi_comes_from_constants_everywhere():
+    import importlib
+    import pathlib
+    import re
+
+    import course_lib
+    from course_lib import _constants
+
+    root = pathlib.Path(course_lib.__file__).parent
+    defining = {
+        p.relative_to(root).as_posix()
+        for p in root.rglob("*.py")
+        if p.name != "_constants.py"
+        and re.search(r"^TWO_PI\s*(:[^=]*)?=", p.read_text(encoding="utf-8"), re.M)
+    }
+    assert defining <= OWN_TWO_PI_TODAY, f"define TWO_PI only in _constants: {defining}"
+    assert not OWN_TWO_PI_TODAY - defining, "these import it now: take them out of the set"
+    for name in (
+        "arm3",
+        "paths",
+        "kinematics",
+        "wavefront",
+    ):  # (course_lib.wavefront is a function)
+        assert importlib.import_module(f"course_lib.{name}").TWO_PI is _constants.TWO_PI
