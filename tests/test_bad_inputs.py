@@ -1095,3 +1095,40 @@ if __name__ == "__main__":  # python tests/test_bad_inputs.py: print today's KNO
     for where, got in sorted(walk().items()):
         print(_entry_source(where, describe(got)))
     print("}")
+
+
+# -- shared arrays: read-only for good ------------------------------------------------------
+# Every array constant a public module hands out is over immutable memory (the shared
+# course_lib._validate.readonly), so no caller can make it writeable and change it for the
+# next. Exceptions, while their owners switch to readonly (none today; the set must shrink):
+WRITEABLE_TODAY: set[str] = set()
+
+
+def public_arrays() -> dict[str, np.ndarray]:
+    out = {}
+    for module in public_modules():
+        for name in module.__all__:
+            value = getattr(module, name)
+            if isinstance(value, np.ndarray):
+                out.setdefault(f"{module.__name__.removeprefix('course_lib.')}:{name}", value)
+    return out
+
+
+def _can_be_made_writeable(a: np.ndarray) -> bool:
+    for owner in (a, a.base):
+        if isinstance(owner, np.ndarray):
+            try:
+                np.ndarray.setflags(owner, write=True)
+            except ValueError:
+                continue
+            np.ndarray.setflags(owner, write=False)  # put it back: this test changes nothing
+            return True
+    return False
+
+
+def test_public_arrays_are_read_only_for_good():
+    arrays = public_arrays()
+    assert "arm3:START3" in arrays and "arm3:GOAL3" in arrays
+    writeable = {k for k, a in arrays.items() if _can_be_made_writeable(a)}
+    assert writeable <= WRITEABLE_TODAY, f"make these read-only with readonly(): {writeable}"
+    assert not (WRITEABLE_TODAY & set(arrays)) - writeable, "these hold now: take them out"
