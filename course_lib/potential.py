@@ -210,6 +210,11 @@ class PotentialField:
     ValueError
         For a non-finite or negative gain, ``rho0 <= 0``, an unknown ``aggregate``, a goal
         of the wrong shape, or a goal whose nearest sample is occupied.
+    MemoryBudgetError
+        Before allocating, when what its exact queries build (the distance grid, the
+        obstacle points and their KD-tree, shared by every field over the same C-space)
+        would exceed the memory budget (``course_lib.set_memory_budget``) or what the machine
+        can give; a field with ``eta = 0`` builds none of it.
 
     Notes
     -----
