@@ -234,7 +234,7 @@ class Row:
     killed: int = 0
     survived: int = 0
     listed: int = 0
-    seconds: float = 0.0
+    seconds: float = 0.0  # CPU time
     verdicts: list[Verdict] = field(default_factory=list)
 
 
@@ -265,7 +265,7 @@ def judge(model: Model, *, scale: float = 1.0, limit: int | None = None, seed: i
     from course_lib import checks
     from course_lib.checks import harness
 
-    start = time.perf_counter()
+    start = time.process_time()
     oracle = ORACLES[model.name]
     cases = oracle.cases(np.random.default_rng(seed), scale)
     reference = model.compile()
@@ -312,7 +312,7 @@ def judge(model: Model, *, scale: float = 1.0, limit: int | None = None, seed: i
         if v.status != "invalid":
             row.mutants += 1
             setattr(row, v.status, getattr(row, v.status) + 1)
-    row.seconds = time.perf_counter() - start
+    row.seconds = time.process_time() - start  # CPU seconds: the budget is one core's
     return row
 
 
@@ -361,7 +361,7 @@ def run(names: Iterable[str] | None = None, *, scale: float = 1.0) -> list[Row]:
 def table(rows: list[Row]) -> str:
     """The table: one line per exercise, and the totals."""
     head = f"{'exercise':24s} {'mutants':>7s} {'equiv':>6s} {'killed':>6s} {'survived':>8s} "
-    head += f"{'listed':>6s} {'seconds':>7s}"
+    head += f"{'listed':>6s} {'cpu s':>7s}"
     lines = [head, "-" * len(head)]
     for r in rows:
         lines.append(

@@ -17,7 +17,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scale", type=float, default=1.0, help="input-set size factor")
     parser.add_argument("--verbose", action="store_true", help="list every survivor")
     args = parser.parse_args(argv)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     rows = run(args.exercise, scale=args.scale)
     print(table(rows))
     listed = read_survivors()
@@ -47,7 +47,10 @@ def main(argv: list[str] | None = None) -> int:
     if stale:
         print(f"\n{len(stale)} listed survivor(s) no longer survive (remove them):")
         print("\n".join(stale))
-    print(f"\n{time.perf_counter() - start:.1f} s")
+    print(
+        f"\n{time.perf_counter() - start:.1f} s wall, {time.process_time() - cpu:.1f} s CPU "
+        "(the models and the oracles' inputs included)"
+    )
     return 1 if args.check and (bad or stale) else 0
 
 
