@@ -5,11 +5,9 @@ type but outside what is allowed raises ``ValueError``, and every message names 
 and says what it must be. Each helper returns the value in its canonical form (a float, an
 int, a bool, a fresh float array), so callers use what it returns.
 
-The memory guard :func:`check_memory` refuses a grid-sized computation before it allocates,
-with a :class:`MemoryBudgetError` (a ``ValueError``) that says how much it would need. The
-budget is :data:`~course_lib._constants.DEFAULT_MEMORY_BUDGET_MIB` (512 MiB, which fits a
-2 GB Binder kernel) unless changed with :func:`set_memory_budget` or passed as
-``budget_mib=`` to one call.
+The memory budget (:func:`check_memory`, :class:`MemoryBudgetError`, :func:`set_memory_budget`,
+:func:`memory_budget`) is a setting, not validation: it lives in :mod:`course_lib._budget`,
+and these names are importable from here as well.
 """
 
 from __future__ import annotations
@@ -23,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._constants import DEFAULT_MEMORY_BUDGET_MIB, MAX_DENSE_CHECKS, MIB
+from ._constants import MAX_DENSE_CHECKS
 
 __all__ = [
     "number",
@@ -545,102 +543,6 @@ def step_counts(
     return np.maximum(counts_f.astype(np.int64), 1)
 
 
-# -- the memory budget ------------------------------------------------------------------------
+# -- the memory budget: a setting, in course_lib._budget; its names stay importable here ---------
 
-
-class MemoryBudgetError(ValueError):
-    """A grid-sized computation would need more memory than the budget allows.
-
-    Raised *before* anything large is allocated, so the kernel survives. Use a coarser
-    resolution, or raise the budget with :func:`set_memory_budget` (or ``budget_mib=``).
-    """
-
-
-_budget_mib: float = DEFAULT_MEMORY_BUDGET_MIB
-
-
-def memory_budget() -> float:
-    """The current memory budget of one grid-sized computation, MiB.
-
-    Examples
-    --------
-    >>> memory_budget() > 0
-    True
-    """
-    return _budget_mib
-
-
-def set_memory_budget(mib: float | None) -> float:
-    """Set the memory budget of every grid-sized computation; return the previous one.
-
-    Parameters
-    ----------
-    mib : float or None
-        The new budget in MiB, ``> 0`` (``math.inf`` turns the guard off); ``None`` restores
-        the default, 512 MiB.
-
-    Returns
-    -------
-    float
-        The budget that was in force, so it can be restored.
-
-    Examples
-    --------
-    >>> old = set_memory_budget(1024)
-    >>> memory_budget()
-    1024.0
-    >>> set_memory_budget(old)
-    1024.0
-    """
-    global _budget_mib
-    previous = _budget_mib
-    if mib is None:
-        _budget_mib = DEFAULT_MEMORY_BUDGET_MIB
-    else:
-        _budget_mib = _budget("mib", mib)
-    return previous
-
-
-def _budget(name: str, value: Any) -> float:
-    """A budget in MiB: a number > 0, ``math.inf`` allowed (no guard)."""
-    v = _real(name, value, "a number of MiB > 0")
-    if not v > 0:
-        raise ValueError(f"{name} must be a number of MiB > 0, got {_show(value)}")
-    return v
-
-
-def check_memory(what: str, nbytes: float, *, budget_mib: float | None = None) -> None:
-    """Refuse, before allocating, a computation that needs more than the memory budget.
-
-    Parameters
-    ----------
-    what : str
-        What would be allocated, with its cells or arrays, e.g. ``"the potential grid (4
-        float arrays of 1440 x 1440 cells)"``; it starts the message.
-    nbytes : float
-        The bytes it needs at its peak (an int, or a float for sizes past any int64).
-    budget_mib : float, optional
-        This call's budget in MiB; default the one :func:`set_memory_budget` set (512).
-
-    Raises
-    ------
-    MemoryBudgetError
-        When ``nbytes`` exceeds the budget; the message gives both in MiB.
-
-    Examples
-    --------
-    >>> check_memory("a 10 x 10 grid", 800)
-    >>> check_memory("the potential grid (4 arrays of 8192 x 8192 cells)", 4 * 8 * 8192**2)
-    ... # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    course_lib._validate.MemoryBudgetError: the potential grid (4 arrays of ... needs 2,048 MiB, ...
-    """
-    budget = _budget_mib if budget_mib is None else _budget("budget_mib", budget_mib)
-    need = _real("nbytes", nbytes, "a number of bytes") / MIB
-    if need > budget:
-        raise MemoryBudgetError(
-            f"{what} needs {need:,.0f} MiB, more than the memory budget of {budget:,.0f} MiB; "
-            "use a coarser resolution, or raise the budget with "
-            "course_lib.set_memory_budget(mib)"
-        )
+from ._budget import MemoryBudgetError, check_memory, memory_budget, set_memory_budget  # noqa: E402
