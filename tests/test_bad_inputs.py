@@ -440,6 +440,18 @@ VALID: dict[str, dict[str, Any]] = {
     "audit:audit_source": {"source": "x = 1\n"},
     # widgets: the arm explorer and its events (the other explorers are skipped: slow)
     "widgets.arm:arm_explorer": {"arm": o("arm"), "workspace": o("ws")},
+    # (these build an explorer in a second or more: walked, their valid call not made)
+    "widgets.cspace:cspace_explorer": {"scenario": o("scenario")},
+    "widgets.field:field_explorer": {"scenario": o("scenario")},
+    "widgets.planners:descent_explorer": {"scenario": o("scenario")},
+    "widgets.planners:wavefront_explorer": {"scenario": o("scenario")},
+    "widgets.roadmap:roadmap_explorer": {
+        "setup": "PATH_1",
+        "samples": 20,
+        "k": 3,
+        "radius_deg": 60,
+        "seed": 0,
+    },
     "widgets._base:Explorer.value": {"self": o("explorer"), "name": "alpha_deg"},
     "widgets._base:Explorer.press": {"self": o("explorer"), "kind": "down", "px": 1.0, "py": 1.0},
     "widgets._base:Explorer.click": {
@@ -466,11 +478,6 @@ SKIPPED: dict[str, str] = {
     "beyond:length_table": "runs every grid planner on the course's set-ups (seconds each)",
     "beyond:growth_table": "times C-space builds down to 1 degree (seconds)",
     "beyond:roadmap_table": "builds 20 roadmaps per set-up (seconds)",
-    "widgets.cspace:cspace_explorer": "builds a C-space explorer (a second each)",
-    "widgets.field:field_explorer": "builds a field explorer (a second each)",
-    "widgets.planners:descent_explorer": "builds a descent explorer (a second each)",
-    "widgets.planners:wavefront_explorer": "builds a wave-front explorer (a second each)",
-    "widgets.roadmap:roadmap_explorer": "builds roadmaps and an explorer (seconds each)",
     "scenarios:Scenario.descend": "takes **kwargs: gradient_descent's, walked there",
     "scenarios:Scenario.with_": "takes **changes: Scenario's own fields, walked there",
     "checks.harness:CheckResult.assert_passed": "takes no argument",
@@ -816,6 +823,7 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
     ("_validate:set_memory_budget", "mib"): (("inf",), "math.inf turns the guard off"),
     ("potential:PotentialField.grid", "budget_mib"): (("inf",), "math.inf: no guard"),
     ("audit:audit_source", "source"): (("empty",), "an empty cell"),
+    ("widgets.roadmap:roadmap_explorer", "radius_deg"): (("float",), "a radius of 2.5 deg"),
 }
 
 # -- what does not hold today (the owners of these modules fix them; the table must shrink) ---
@@ -1047,7 +1055,17 @@ def test_every_public_name_is_walked_or_skipped_with_a_reason():
     assert not missing, f"give these valid arguments in VALID or a reason in SKIPPED: {missing}"
 
 
-@pytest.mark.parametrize("key", sorted(VALID))
+# valid calls too slow for this file (each builds an explorer; test_widgets*.py build them)
+SLOW_VALID = {
+    "widgets.cspace:cspace_explorer",
+    "widgets.field:field_explorer",
+    "widgets.planners:descent_explorer",
+    "widgets.planners:wavefront_explorer",
+    "widgets.roadmap:roadmap_explorer",
+}
+
+
+@pytest.mark.parametrize("key", sorted(set(VALID) - SLOW_VALID))
 def test_the_valid_arguments_are_valid(key):
     if key not in public_callables():
         pytest.skip(f"{key} is not public in this version of course_lib")
