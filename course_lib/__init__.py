@@ -7,7 +7,13 @@ summary, is listed in ``docs/api.md``, generated from the docstrings by
 """
 
 from . import _backend
-from ._validate import MemoryBudgetError, memory_budget, set_memory_budget
+from ._budget import (
+    MemoryBudgetError,
+    cache_budget,
+    memory_budget,
+    set_cache_budget,
+    set_memory_budget,
+)
 from .cspace import CSpace, build_cspace
 from .descent import DescentOptions, basin_map, descent_outcomes, gradient_descent
 from .geometry import Circle, Rectangle, Workspace
@@ -36,10 +42,13 @@ __all__ = [
     "wave_labels",
     "wave_path",
     "first_collision",
-    # memory: every grid-sized computation is refused beyond this budget
+    # memory: every grid-sized computation is refused beyond this budget, and the caches of
+    # C-spaces and fields are kept within theirs
     "MemoryBudgetError",
     "memory_budget",
     "set_memory_budget",
+    "cache_budget",
+    "set_cache_budget",
 ]
 
 __version__ = "0.1.0"
