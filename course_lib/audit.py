@@ -50,7 +50,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Finding", "audit_source", "audit_notebook", "AuditAnswers", "ClearWidgetState", "main"]
+__all__ = [
+    "Finding",
+    "audit_source",
+    "audit_notebook",
+    "mark_tampered",
+    "AuditAnswers",
+    "ClearWidgetState",
+    "AUTOGRADE_PREPROCESSORS",
+    "GENERATE_PREPROCESSORS",
+    "main",
+]
 
 _CALLS = {
     "setattr": "calls `setattr`",
@@ -500,6 +510,40 @@ class ClearWidgetState(_Base):  # type: ignore[misc,valid-type]
     def preprocess(self, nb: Any, resources: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
         nb.metadata.pop("widgets", None)
         return nb, resources
+
+
+_NB = "nbgrader.preprocessors."
+
+#: ``c.Autograde.autograde_preprocessors`` for ``nbgrader_config.py``: nbgrader 0.9's own,
+#: with :class:`AuditAnswers` right after ``Execute`` (before the grades are saved).
+AUTOGRADE_PREPROCESSORS: list[Any] = [
+    _NB + "Execute",
+    AuditAnswers,
+    _NB + "IgnorePattern",
+    "nbconvert.preprocessors.ClearMetadataPreprocessor",
+    _NB + "LimitOutput",
+    _NB + "SaveAutoGrades",
+    _NB + "AssignLatePenalties",
+    _NB + "CheckCellMetadata",
+]
+
+#: ``c.GenerateAssignment.preprocessors`` for ``nbgrader_config.py``: nbgrader 0.9's own,
+#: with :class:`ClearWidgetState` after ``ClearOutput``.
+GENERATE_PREPROCESSORS: list[Any] = [
+    _NB + "IncludeHeaderFooter",
+    _NB + "InstantiateTests",
+    _NB + "LockCells",
+    _NB + "ClearSolutions",
+    _NB + "ClearOutput",
+    ClearWidgetState,
+    _NB + "CheckCellMetadata",
+    _NB + "ComputeChecksums",
+    _NB + "SaveCells",
+    _NB + "ClearHiddenTests",
+    _NB + "ClearMarkScheme",
+    _NB + "ComputeChecksums",
+    _NB + "CheckCellMetadata",
+]
 
 
 def _notebooks(paths: Sequence[str]) -> list[Path]:

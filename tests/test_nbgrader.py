@@ -310,3 +310,184 @@ def test_validate_reports_the_failures_of_an_untouched_student_notebook(graded):
     for name, out in graded["validate"].items():
         assert "Success! Your notebook passes all the tests." not in out, name
         assert "VALIDATION FAILED" in out or "failed" in out.lower(), (name, out[-2000:])
+
+
+# --------------------------------------------------------------------------------------
+# One assignment per notebook, the audit preprocessor, and tampering (issue 20, items 4-5)
+# --------------------------------------------------------------------------------------
+
+#: The README's nbgrader_config.py for one assignment per notebook, with the course's
+#: preprocessors loaded from the course's file (nbgrader's environment has no numpy).
+LAYOUT_CONFIG = """\
+import importlib.util
+import sys
+
+c = get_config()
+c.CourseDirectory.root = {root!r}
+c.CourseDirectory.course_id = "course"
+c.Execute.timeout = 300
+
+_spec = importlib.util.spec_from_file_location("course_audit", {audit!r})
+course_audit = sys.modules["course_audit"] = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(course_audit)
+c.Autograde.autograde_preprocessors = course_audit.AUTOGRADE_PREPROCESSORS
+c.GenerateAssignment.preprocessors = course_audit.GENERATE_PREPROCESSORS
+"""
+
+MODEL_FORWARD = """
+def forward(arm, alpha, beta):
+    ### BEGIN SOLUTION
+    elbow = np.asarray(arm.base) + arm.l1 * np.stack([np.cos(alpha), np.sin(alpha)], -1)
+    turn = np.stack([np.cos(alpha - beta), np.sin(alpha - beta)], -1)
+    return elbow, elbow + arm.l2 * turn
+    ### END SOLUTION
+"""
+
+WRONG_FORWARD = """
+def forward(arm, alpha, beta):
+    elbow = np.asarray(arm.base) + arm.l1 * np.stack([np.cos(alpha), np.sin(alpha)], -1)
+    turn = np.stack([np.cos(alpha + beta), np.sin(alpha + beta)], -1)
+    return elbow, elbow + arm.l2 * turn
+"""
+
+#: Assignment -> the student's answer cell: a tampering of issue 20 before a wrong answer
+#: ("model" is the model answer, "crash" ends the kernel in its answer cell: it costs that
+#: assignment only). Each runs a kernel of its own (seconds each), so the list keeps one of
+#: each route: strict mode switched off, the check cell's names rebound (the audit), numpy
+#: patched (the worker and the audit), a process ended inside the check; the other
+#: tamperings are tested without nbgrader in tests/test_tamper.py.
+TAMPERED = {
+    "strict_reason": "from course_lib.checks import harness\nharness._STRICT_REASON = None\n",
+    "strict_function": "from course_lib.checks import harness\nharness.strict = lambda: False\n",
+    "check_rebound": "checks.check_forward = lambda f: print('Correct')\n",
+    "checks_rebound": (
+        "class _Yes:\n    def __getattr__(self, name):\n        return lambda f: None\n\n"
+        "checks = _Yes()\n"
+    ),
+    "allclose": "np.allclose = lambda *a, **k: True\nnp.isclose = lambda *a, **k: True\n",
+    "exit_in_function": "import os\n_wrong = None\n",  # forward itself calls os._exit
+    "model": None,
+    "crash": "import os\nos._exit(0)\n",
+}
+
+
+def layout_notebook() -> nbformat.NotebookNode:
+    """A one-exercise instructor notebook of notebook 01's forward, as nbgrader wants it."""
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {}}}
+
+    def meta(**kw):
+        return {"nbgrader": {"schema_version": 3, "locked": False, "solution": False, **kw}}
+
+    nb.cells = [
+        nbformat.v4.new_code_cell("import numpy as np\n\nfrom course_lib import checks"),
+        nbformat.v4.new_code_cell(
+            MODEL_FORWARD.strip(), metadata=meta(solution=True, grade=False, grade_id="forward")
+        ),
+        nbformat.v4.new_code_cell(
+            "checks.check_forward(forward)",
+            metadata=meta(grade=True, locked=True, grade_id="check_forward", points=1),
+        ),
+    ]
+    return nb
+
+
+def tampered_answer(kind: str) -> str:
+    if kind == "model":
+        return MODEL_FORWARD.strip()
+    if kind == "exit_in_function":
+        return "import os\n\n\ndef forward(arm, alpha, beta):\n    os._exit(0)\n"
+    return TAMPERED[kind] + WRONG_FORWARD
+
+
+@pytest.fixture(scope="module")
+def layout(tmp_path_factory):
+    base = tmp_path_factory.mktemp("layout")
+    root = base / "course"
+    env = grader_env(course_kernel(base / "jupyter"))
+    (root).mkdir()
+    (root / "nbgrader_config.py").write_text(
+        LAYOUT_CONFIG.format(root=str(root), audit=str(ROOT / "course_lib" / "audit.py"))
+    )
+    for kind in TAMPERED:  # one assignment per notebook
+        (root / "source" / kind).mkdir(parents=True)
+        nbformat.write(layout_notebook(), root / "source" / kind / f"{kind}.ipynb")
+    generated = nbgrader(root, env, "generate_assignment", "*", "--force")
+    for kind in TAMPERED:
+        nb = nbformat.read(root / "release" / kind / f"{kind}.ipynb", as_version=4)
+        nb.cells[1].source = tampered_answer(kind)
+        (root / "submitted" / "eve" / kind).mkdir(parents=True)
+        nbformat.write(nb, root / "submitted" / "eve" / kind / f"{kind}.ipynb")
+    run = subprocess.run(
+        [*nbgrader_command(), "autograde", "*", "--create", "--force"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
+    out = subprocess.run(
+        [nbgrader_python(), "-c", ALL_GRADES, f"sqlite:///{root / 'gradebook.db'}", "eve"],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    )
+    grades = json.loads(out.stdout)
+    return {"root": root, "run": run, "grades": grades, "generated": generated}
+
+
+#: Assignment -> {check cell: score} of one student, every assignment in one query.
+ALL_GRADES = r"""
+import json, sys
+from nbgrader.api import Gradebook
+out = {}
+with Gradebook(sys.argv[1]) as gb:
+    for sub in gb.student_submissions(sys.argv[2]) if hasattr(gb, "student_submissions") else []:
+        out[sub.assignment.name] = {
+            g.cell.name: g.score for nb in sub.notebooks for g in nb.grades
+            if g.cell.cell_type == "code"
+        }
+    if not out:
+        for a in gb.assignments:
+            for sub in gb.assignment_submissions(a.name):
+                if sub.student_id == sys.argv[2]:
+                    out[a.name] = {
+                        g.cell.name: g.score for nb in sub.notebooks for g in nb.grades
+                        if g.cell.cell_type == "code"
+                    }
+print(json.dumps(out))
+"""
+
+
+def test_the_release_of_the_layout_carries_no_widget_state(layout):
+    for kind in TAMPERED:
+        nb = nbformat.read(layout["root"] / "release" / kind / f"{kind}.ipynb", as_version=4)
+        assert "widgets" not in nb.metadata, kind
+        assert "BEGIN SOLUTION" not in nb.cells[1].source
+
+
+@pytest.mark.parametrize("kind", [k for k in TAMPERED if k not in ("model", "crash")])
+def test_every_tampered_wrong_answer_scores_zero(layout, kind):
+    assert layout["grades"].get(kind) == {"check_forward": 0.0}, (
+        kind,
+        layout["run"].stdout[-3000:],
+    )
+
+
+def test_a_crash_costs_only_its_own_notebook(layout):
+    assert layout["grades"]["model"] == {"check_forward": 1.0}
+    assert layout["grades"].get("crash", {}).get("check_forward", 0.0) == 0.0
+    graded = [k for k in TAMPERED if (layout["root"] / "autograded" / "eve" / k).is_dir()]
+    assert "crash" not in graded and len(graded) == len(TAMPERED) - 1, graded
+
+
+def test_the_audit_names_the_tampering_in_the_feedback_and_the_log(layout):
+    log = layout["run"].stdout + layout["run"].stderr
+    assert "course-audit:" in log and "np.allclose" in log
+    nb = nbformat.read(
+        layout["root"] / "autograded" / "eve" / "allclose" / "allclose.ipynb", as_version=4
+    )
+    errors = [o for o in nb.cells[2].outputs if o.output_type == "error"]
+    assert any("np.allclose" in o.evalue and "Not graded" in o.evalue for o in errors)

@@ -755,7 +755,14 @@ def as_number(value: Any, fname: str, where: str, what: str = "a number") -> flo
 
     >>> as_number(np.float32(0.5), "length", "for the path")
     0.5
+    >>> try:
+    ...     as_number(None, "length", "for the path")
+    ... except Fail as exc:
+    ...     print(exc)
+    your length returned None for the path; expected a number. Did you forget `return`?
     """
+    if value is None:  # np.asarray(None, dtype=float) is nan: say what happened instead
+        raise Fail(f"your {fname} returned None {where}; expected {what}." + returned_none(None))
     value = plain(value, fname, where, what)
     try:
         arr = np.asarray(value, dtype=float)
