@@ -1150,3 +1150,36 @@ def test_public_arrays_are_read_only_for_good():
     writeable = {k for k, a in arrays.items() if _can_be_made_writeable(a)}
     assert writeable <= WRITEABLE_TODAY, f"make these read-only with readonly(): {writeable}"
     assert not (WRITEABLE_TODAY & set(arrays)) - writeable, "these hold now: take them out"
+
+
+# The arrays that objects of the library hold and hand out (a C-space's grid, a roadmap's
+# nodes, a plan's path, ...) are read-only for good too. Exceptions while their owners
+# switch to readonly (the set must shrink):
+WRITEABLE_FIELDS_TODAY: set[str] = set()
+
+
+def object_arrays() -> dict[str, np.ndarray]:
+    from course_lib.wavefront import wavefront_path
+
+    made = objects()
+    holders = {
+        "CSpace": made["cs"],
+        "CSpace3": made["cs3"],
+        "PotentialField": o("field")(),
+        "Roadmap": made["roadmap"],
+        "PlanResult": wavefront_path(made["cs"], Q2, np.zeros(2)),
+    }
+    out = {}
+    for cls, obj in holders.items():
+        for name, value in vars(obj).items():
+            if isinstance(value, np.ndarray) and not name.startswith("_"):
+                out[f"{cls}.{name}"] = value
+    return out
+
+
+def test_arrays_held_by_library_objects_are_read_only_for_good():
+    arrays = object_arrays()
+    assert {"CSpace3.occupied", "CSpace3.angles", "Roadmap.nodes"} <= set(arrays)
+    writeable = {k for k, a in arrays.items() if _can_be_made_writeable(a)}
+    assert writeable <= WRITEABLE_FIELDS_TODAY, f"make these read-only with readonly(): {writeable}"
+    assert not (WRITEABLE_FIELDS_TODAY & set(arrays)) - writeable, "these hold now: take them out"
