@@ -22,6 +22,7 @@ import inspect
 import math
 import re
 import signal
+import types
 from collections.abc import Callable, Iterator
 from functools import cache
 from typing import Any
@@ -472,7 +473,6 @@ VALID: dict[str, dict[str, Any]] = {
 # -- what is not walked, and why --------------------------------------------------------------
 
 SKIPPED: dict[str, str] = {
-    "geometry:Obstacle": "a type alias (Circle | Rectangle), not a function",
     "release:main": "the command line (argv); its refusals are tested in test_release.py",
     "widgets._base:Explorer": "the explorers' base class, built by the *_explorer functions",
     "beyond:length_table": "runs every grid planner on the course's set-ups (seconds each)",
@@ -485,6 +485,8 @@ SKIPPED: dict[str, str] = {
     "checks.common:run": "calls a student's function; a bad answer is a verdict (Fail)",
     "checks.common:forbidding": "a context manager over a student's globals",
     "checks.common:reference": "wraps a reference function for the spies",
+    "checks.harness:forbidding": "a context manager over a student's globals",
+    "checks.harness:reference": "wraps a reference function for the spies",
     "checks.common:helper_note": "judges a student's helper: a verdict, not an error",
     "checks.common:with_note": "joins two verdict functions",
     "checks.common:matching_slip": "matches a student's answers to slips: a verdict",
@@ -510,7 +512,6 @@ SKIPPED: dict[str, str] = {
     "widgets._base:Explorer.encoded": "takes no argument",
     "widgets._base:Explorer.render": "takes no argument",
     "widgets._base:Explorer.update": "takes no argument",
-    "plotting:CSPACE_CMAP": "a matplotlib Colormap object",
 }
 # The exercise checks take a student's function and by design never raise outside a grader
 # (README, *For instructors*): a bad answer is a verdict, not an error. They are not walked;
@@ -631,8 +632,10 @@ def public_callables() -> dict[str, Callable[..., Any]]:
             obj = getattr(module, name)
             if isinstance(obj, type) and issubclass(obj, BaseException):
                 continue
-            if not callable(obj):
-                continue
+            if isinstance(obj, types.GenericAlias) or not (
+                inspect.isclass(obj) or inspect.isfunction(obj)
+            ):
+                continue  # a constant, a type alias (Obstacle, Target) or a colour map
             home = getattr(obj, "__module__", module.__name__) or module.__name__
             if not home.startswith("course_lib"):
                 home = module.__name__
