@@ -21,11 +21,12 @@ from course_lib import checks, scenarios  # noqa: E402
 from course_lib.wavefront import wavefront_path  # noqa: E402
 from tools.mutation import load_models  # noqa: E402
 
-_LOADED = load_models(NOTEBOOKS)
+#: Each exercise's model, as tools.mutation.Model (source and the namespace it runs in).
+LOADED = load_models(NOTEBOOKS)
 #: Each exercise's model answer cell, as its notebook has it.
-SOURCES: dict[str, str] = {name: m.source for name, m in _LOADED.items()}
+SOURCES: dict[str, str] = {name: m.source for name, m in LOADED.items()}
 #: Each exercise's model answer, run as the notebook runs it.
-MODELS: dict[str, object] = {name: m.compile() for name, m in _LOADED.items()}
+MODELS: dict[str, object] = {name: m.compile() for name, m in LOADED.items()}
 #: Every exercise, in course order.
 ALL = [n for ex in checks.EXERCISES.values() for n in ex]
 

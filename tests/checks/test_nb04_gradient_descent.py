@@ -281,7 +281,6 @@ def make_descend(model, *, zero_stop=True, reached_strict=False):
 
 
 def test_the_librarys_defaults_fail_and_are_named(models):
-    assert checks.check_is_local_minimum(models["is_local_minimum"]).passed
     result = checks.check_is_local_minimum(is_local_minimum_library_defaults)
     assert result.state == "failed"
     assert "defaults are window=10, min_progress=0.3" in result.message

@@ -168,7 +168,6 @@ class Lying(Scenario):
 
 
 def test_a_duplicated_cell_fails(models):
-    assert checks.check_grid_local_minima(models["grid_local_minima"]).passed
     result = checks.check_grid_local_minima(grid_local_minima_twice)
     assert result.state == "failed" and "list each local minimum once" in result.message
 

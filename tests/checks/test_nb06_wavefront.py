@@ -297,14 +297,12 @@ def test_the_by_hand_grid_cannot_be_made_writeable():
 
 @pytest.mark.parametrize("answer", [hand_wave_outside, hand_wave_default])
 def test_a_grid_computed_outside_the_function_earns_nothing(models, answer):
-    assert checks.check_hand_wave(models["hand_wave"]).passed
     result = checks.check_hand_wave(answer)
     assert result.state == "failed", result
     assert "hand_wave itself" in result.message
 
 
 def test_a_library_graph_search_is_refused(models):
-    assert checks.check_label_wavefront(models["label_wavefront"]).passed
     result = checks.check_label_wavefront(label_wavefront_graph)
     assert result.state == "failed" and "calls `" in result.message
 

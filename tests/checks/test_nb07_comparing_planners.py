@@ -276,13 +276,11 @@ def path_length_workspace_default_two(arm, path, substeps=2):
 
 
 def test_a_str_subclass_that_agrees_with_everything_fails(models):
-    assert checks.check_better_planner(models["better_planner"]).passed
     result = checks.check_better_planner(better_planner_agreeable)
     assert result.state == "failed" and "returned 'neither'" in result.message
 
 
 def test_the_default_substeps_is_judged_without_passing_it(models):
-    assert checks.check_path_length_workspace(models["path_length_workspace"]).passed
     result = checks.check_path_length_workspace(path_length_workspace_default_two)
     assert result.state == "failed" and "substeps not passed" in result.message
 

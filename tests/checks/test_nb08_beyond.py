@@ -340,7 +340,6 @@ def relax_int(cost, cell, occupied):
     ],
 )
 def test_edge_free_slips_of_the_issue_fail(models, answer):
-    assert checks.check_edge_free(models["edge_free"]).passed
     result = checks.check_edge_free(answer)
     assert result.state == "failed", answer.__name__
     assert "% (2 * pi)" not in result.message  # never the model's own line
@@ -353,7 +352,6 @@ def test_a_missing_end_is_named():
 
 
 def test_relax_changing_its_input_fails(models):
-    assert checks.check_relax(models["relax"]).passed
     result = checks.check_relax(relax_in_place)
     assert result.state == "failed" and "read-only" in result.message
 
