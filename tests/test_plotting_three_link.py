@@ -9,6 +9,7 @@ matplotlib.use("Agg", force=False)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from course_lib import scenarios  # noqa: E402
 from course_lib.arm3 import ARM3, GOAL3, START3, build_cspace3  # noqa: E402
@@ -56,7 +57,17 @@ def test_roadmap_edges_across_the_seam_are_drawn_on_both_sides():
     rm = build_roadmap(collision_test(s.arm, s.workspace), 2, samples=40)
     lines, dots = draw_roadmap(rm)
     np.testing.assert_allclose(np.column_stack(dots.get_data()), np.degrees(rm.nodes))
-    assert len(lines.get_segments()) >= len(rm.edges)
+    # the edges are one line, its segments separated by NaNs: every edge is one of them
+    assert isinstance(lines, Line2D) and lines.get_label() == "edges"
+    xy = np.column_stack(lines.get_data())
+    pieces = [p for p in np.split(xy, np.flatnonzero(np.isnan(xy[:, 0]))) if len(p)]
+    pieces = [p[~np.isnan(p[:, 0])] for p in pieces]
+    pieces = [p for p in pieces if len(p)]
+    assert all(len(p) == 2 for p in pieces)
+    assert len(pieces) >= len(rm.edges)
+    starts = {tuple(np.round(p[0], 6)) for p in pieces}
+    for i, _ in rm.edges:
+        assert tuple(np.round(np.degrees(rm.nodes[i]), 6)) in starts
     with pytest.raises(ValueError, match="two-joint"):
         draw_roadmap(build_roadmap(lambda q: np.zeros(q.shape[:-1], bool), 3, samples=5))
 

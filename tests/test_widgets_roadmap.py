@@ -102,3 +102,49 @@ def test_a_change_of_k_or_the_radius_tests_no_edge_and_gives_the_fresh_roadmap(m
     tested.clear()
     w.controls["k"].value = 11  # one more neighbour: only the new candidates
     assert 2 * 11 < sum(tested) < len(w.roadmap.edges) / 3
+
+
+def _wrapped_length_deg(path: np.ndarray) -> float:
+    """The path's length in the joints, degrees, each step the short way round."""
+    d = np.diff(np.degrees(path), axis=0)
+    d = (d + 180.0) % 360.0 - 180.0
+    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+
+
+def test_the_status_line_names_the_ends_the_outcome_and_the_length():
+    import re
+
+    w = roadmap_explorer(samples=120, seed=3)
+    s = scenarios.PATH_1
+    text = w.message
+    for name, q in (("start", s.start_q()), ("goal", s.goal_q())):
+        a, b = np.degrees(np.mod(q, 2 * np.pi))
+        assert f"the {name} ({a:.0f}, {b:.0f}) deg" in text, text
+    path = w.result.path
+    m = re.search(r"a path of (\d+) segments joins .*: (\d+) deg in the joints", text)
+    assert m, text
+    from course_lib.paths import shortcut
+
+    shown = shortcut(path, lambda p: first_collision(s.arm, s.workspace, p))
+    assert int(m.group(1)) == len(shown) - 1
+    assert abs(int(m.group(2)) - _wrapped_length_deg(shown)) <= 0.5
+    assert "the dense re-check finds no collision" in text
+    w.controls["radius_deg"].value = 5
+    assert not w.ok and "does not join the start" in w.message
+
+
+def test_the_explorer_imports_no_private_name_of_the_plotting_helpers():
+    import ast
+    from pathlib import Path
+
+    import course_lib.widgets.roadmap as mod
+
+    tree = ast.parse(Path(mod.__file__).read_text(encoding="utf-8"))
+    private = [
+        alias.name
+        for node in ast.walk(tree)
+        if isinstance(node, ast.ImportFrom) and "plotting" in (node.module or "")
+        for alias in node.names
+        if alias.name.startswith("_")
+    ]
+    assert private == []

@@ -166,12 +166,27 @@ def _segments_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.degrees(np.concatenate(segs))
 
 
+def _broken(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Line segments ``(M, 2, 2)`` as the x and y of one line, a NaN between segments."""
+    pts = np.full((len(segments), 3, 2), np.nan)
+    pts[:, :2] = segments
+    return pts[..., 0].ravel(), pts[..., 1].ravel()
+
+
 def draw_roadmap(
     roadmap: Roadmap, *, ax: Axes | None = None, path: ArrayLike | None = None
 ) -> list[Artist]:
     """A two-joint roadmap over the C-space square: nodes, edges, and optionally a path.
 
-    Edges across the 0/360 deg seam are drawn on both sides of it.
+    Edges across the 0/360 deg seam are drawn on both sides of it. The edges are one line
+    (a ``Line2D``, its segments separated by NaNs): drawn in one call, however many edges
+    (a collection draws its paths one by one); the path is a ``LineCollection``.
+
+    Returns
+    -------
+    list of Artist
+        The edges (one ``Line2D``), the nodes (a ``Line2D`` of markers) and, with a
+        ``path``, its ``LineCollection``.
 
     Examples
     --------
@@ -188,8 +203,7 @@ def draw_roadmap(
     nodes = roadmap.nodes
     e = roadmap.edges
     segs = _segments_deg(nodes[e[:, 0]], nodes[e[:, 1]]) if len(e) else np.zeros((0, 2, 2))
-    lines = LineCollection(segs, colors="0.85", linewidths=0.6, label="edges")
-    ax.add_collection(lines)
+    (lines,) = ax.plot(*_broken(segs), color="0.85", lw=0.6, solid_capstyle="butt", label="edges")
     (dots,) = ax.plot(*np.degrees(nodes).T, ".", color="white", markersize=3, label="nodes")
     artists: list[Artist] = [lines, dots]
     if path is not None:

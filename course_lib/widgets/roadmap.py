@@ -20,7 +20,7 @@ from .. import scenarios
 from .._constants import TWO_PI
 from .._validate import choice, integer, number
 from ..paths import collision_test, joint_length, shortcut, tip_travel
-from ..plotting.three_link import _segments_deg, draw_roadmap
+from ..plotting.three_link import draw_roadmap
 from ..roadmap import Roadmap, build_roadmap
 from ..wavefront import first_collision
 from ._base import Explorer
@@ -66,6 +66,7 @@ class _RoadmapExplorer(Explorer):
         self._tests: dict[str, object] = {}
         self._art: tuple | None = None  # the roadmap's artists, made once per set-up
         self._arms: list = []
+        self._drawn: list = []  # draw_roadmap's artists of the roadmap shown
         self._setup_name = ""
         self.roadmap: Roadmap | None = None
         self.result = None
@@ -77,7 +78,7 @@ class _RoadmapExplorer(Explorer):
     def _frame_for(self, s: scenarios.Scenario) -> None:
         """Draw the C-space image and the room (the parts that change with the set-up)."""
         self.forget(*self.compositor.layers)  # every layer is on these axes
-        self._art, self._arms = None, []
+        self._art, self._arms, self._drawn = None, [], []
         for ax in (self.ax_cs, self.ax_ws):
             ax.clear()
         P.draw_cspace(s.cspace(), ax=self.ax_cs, legend=False)
@@ -135,52 +136,40 @@ class _RoadmapExplorer(Explorer):
             path = shortcut(path, partial(first_collision, s.arm, s.workspace))
         self._draw(s, rm, path if r.reached else None)
         edges = f"{len(rm.nodes)} nodes, {len(rm.edges)} of {rm.edges_tested} candidate edges free"
+        ends = f"the start {_pose(s.start_q())} and the goal {_pose(s.goal_q())}"
         if not r.reached:
             raise ValueError(
-                f"Roadmap of {edges}: it does not join start and goal; "
+                f"Roadmap of {edges}: it does not join {ends}; "
                 "try more samples, a larger radius or more neighbours."
             )
         clear = first_collision(s.arm, s.workspace, path) is None
+        check = (
+            "the dense re-check finds no collision"
+            if clear
+            else "but the dense re-check finds a COLLISION"
+        )
         return (
-            f"Roadmap of {edges}; path of {len(path) - 1} segments, "
+            f"Roadmap of {edges}; a path of {len(path) - 1} segments joins {ends}: "
             f"{np.degrees(joint_length(path)):.0f} deg in the joints, tip "
-            f"{tip_travel(s.arm, path):.0f} units; dense re-check: "
-            f"{'no collision' if clear else 'COLLISION'}."
+            f"{tip_travel(s.arm, path):.0f} units; {check}."
         )
 
     def _draw(self, s: scenarios.Scenario, rm: Roadmap, path: np.ndarray | None) -> None:
-        """Show ``rm`` and ``path`` (None: no path): the artists :func:`draw_roadmap` made for
-        the first roadmap of this set-up, updated in place, so a change builds no artist
-        but the two arms; the edges are one line broken by NaNs (about 20 ms a change less than
-        a path per edge, which matplotlib makes and draws one by one)."""
+        """Show ``rm`` and ``path`` (None: no path): :func:`draw_roadmap`'s edges (one
+        line), nodes and path drawn anew in place of the last ones, over the set-up's frame;
+        the start and goal markers and the tip's trace are made once per set-up."""
         if self._art is None:
-            made, dots, route = draw_roadmap(rm, ax=self.ax_cs, path=rm.nodes[:1])
-            # the edges as one line broken by NaNs, in draw_roadmap's style
-            (lines,) = self.ax_cs.plot(
-                [],
-                [],
-                color=made.get_edgecolor()[0],
-                lw=float(made.get_linewidth()[0]),
-                solid_capstyle="butt",
-                label=made.get_label(),
-                zorder=made.get_zorder(),
-            )
-            made.remove()
             ends = np.degrees(np.mod(np.stack([s.start_q(), s.goal_q()]), TWO_PI))
             (start,) = self.ax_cs.plot(*ends[0], "o", color=P.START_COLOR, markersize=8)
             (goal,) = self.ax_cs.plot(*ends[1], "*", color=P.GOAL_COLOR, markersize=13)
             (trace,) = self.ax_ws.plot([], [], color=P.PATH_COLOR, lw=2)
-            self._art = (lines, dots, route, trace)
-            self.layer(lines, dots, route, start, goal, trace)
-        lines, dots, route, trace = self._art
-        e = rm.edges
-        lines.set_data(*_broken(_segments_deg(rm.nodes[e[:, 0]], rm.nodes[e[:, 1]])))
-        dots.set_data(*np.degrees(rm.nodes).T)
-        p = rm.nodes[:0] if path is None else path
-        route.set_segments(_segments_deg(p[:-1], p[1:]))
-        for a in self._arms:
-            self.forget(a)
+            self._art = (start, goal, trace)
+        self.forget(*self._drawn, *self._arms, *self._art)
+        for a in [*self._drawn, *self._arms]:
             a.remove()
+        p = rm.nodes[:0] if path is None else path
+        self._drawn = draw_roadmap(rm, ax=self.ax_cs, path=p)
+        start, goal, trace = self._art
         self._arms = []
         if path is None:
             trace.set_data([], [])
@@ -188,15 +177,15 @@ class _RoadmapExplorer(Explorer):
             tips = s.arm.forward(path[:, 0], path[:, 1])[1]
             trace.set_data(tips[:, 0], tips[:, 1])
             self._arms = P.draw_arm(s.arm, np.stack([path[0], path[-1]]), ax=self.ax_ws)
-            self.layer(*self._arms)
+        # layers are drawn in this order: edges, nodes, path, then the ends over them
+        self.layer(*self._drawn, start, goal, trace, *self._arms)
         self.invalidate()
 
 
-def _broken(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Line segments ``(M, 2, 2)`` as the x and y of one line, a NaN between segments."""
-    pts = np.full((len(segments), 3, 2), np.nan)
-    pts[:, :2] = segments
-    return pts[..., 0].ravel(), pts[..., 1].ravel()
+def _pose(q: np.ndarray) -> str:
+    """A configuration (radians) in words: its angles in degrees, 0 to 360."""
+    d = np.degrees(np.mod(np.asarray(q, dtype=float), TWO_PI))
+    return f"({d[0]:.0f}, {d[1]:.0f}) deg"
 
 
 def roadmap_explorer(
@@ -233,7 +222,7 @@ def roadmap_explorer(
     Examples
     --------
     >>> w = roadmap_explorer(samples=100)
-    >>> w.ok, "dense re-check: no collision" in w.message
+    >>> w.ok, "the dense re-check finds no collision" in w.message
     (True, True)
     >>> w.controls["radius_deg"].value = 5  # too short: no path, and the status line says why
     >>> w.ok, "does not join" in w.message
