@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .._constants import TWO_PI
 from ..cspace import CSpace
@@ -461,10 +461,39 @@ def _descend_edges() -> list[tuple[str, PotentialField, tuple[float, float], flo
     pull = PotentialField(cs, goal=(4.0, 3.0), zeta=1.0, eta=0.0, rho0=0.5)
     flat = PotentialField(cs, goal=(4.0, 3.0), zeta=0.0, eta=0.0, rho0=0.5)
     return [
+        (
+            "a field that zigzags to the goal, met when the last 10 steps also made little "
+            "progress",
+            _zigzag_field(0.05),
+            (1.0, 1.0),
+            0.05,
+            50,
+        ),
         ("pure attraction to the goal (4, 3)", pull, (4.25, 3.0), 0.25, 50),
         ("pure attraction to the goal (4, 3)", pull, (4.0, 4.0), 0.25, 50),
         ("a flat field (zeta = eta = 0: the force is exactly zero)", flat, (1.0, 2.0), 0.1, 50),
     ]
+
+
+def _zigzag_field(step: float) -> PotentialField:
+    """A field whose force zigzags in alpha while creeping in beta, from (1, 1), with its goal
+    just within ``step`` of the 10th step: there "reached" and the no-progress rule (net 1.96
+    steps over the last 10) hold at once, so only the rules' order decides."""
+
+    def direction(q: NDArray) -> NDArray:
+        return np.array([1.0 if q[0] <= 1.0 + 0.5 * step else -1.0, 0.2])
+
+    q = np.array([1.0, 1.0])
+    for _ in range(10):
+        q = _unit_step(q, direction(q), step)
+    goal = (float(q[0]), float(q[1] + 0.9 * step))
+
+    class _Zigzag(PotentialField):
+        def force(self, q: ArrayLike) -> NDArray:  # type: ignore[override]
+            return direction(np.asarray(q, dtype=float))
+
+    free = CSpace.from_occupancy(np.zeros((36, 36), dtype=bool))
+    return _Zigzag(free, goal=goal, zeta=1.0, eta=0.0, rho0=0.5)
 
 
 @functools.lru_cache(maxsize=1)
@@ -657,6 +686,11 @@ def _descend(descend: Callable[..., Any]) -> str:
                 "even within step of the goal."
             )
         edge = _edge_hint(field, ref)
+        if status == "local_minimum" and ref.status == "reached" and len(path_arr) == len(ref.path):
+            edge = (
+                " That step is within step of the goal and makes little progress too: test "
+                '"reached" before "local_minimum".'
+            )
         if status != ref.status:
             raise Fail(
                 f"{where} your descend stopped with {status!r} after {len(path_arr) - 1} "

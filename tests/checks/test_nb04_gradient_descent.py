@@ -304,3 +304,30 @@ def test_descend_with_a_strict_reached_test_fails(models):
     result = checks.check_descend(make_descend(models["descend"], reached_strict=True))
     assert result.state == "failed"
     assert '"reached" means |q - goal| <= step' in result.message
+
+
+def test_descend_testing_local_minimum_before_reached_fails(models):
+    g = models["descend"].__globals__
+
+    def descend(field, start, step, max_iters):
+        q = np.array(start, dtype=float)
+        path = [q]
+        if np.linalg.norm(q - field.goal) <= step:
+            return "reached", np.array(path)
+        for _ in range(max_iters):
+            f = field.force(q)
+            if not np.any(f):
+                return "local_minimum", np.array(path)
+            q = g["descent_step"](q, f, step)
+            path.append(q)
+            if not field.cspace.is_free(q):
+                return "collision", np.array(path)
+            if g["is_local_minimum"](np.array(path), step):  # before "reached"
+                return "local_minimum", np.array(path)
+            if np.linalg.norm(q - field.goal) <= step:
+                return "reached", np.array(path)
+        return "max_iterations", np.array(path)
+
+    result = checks.check_descend(descend)
+    assert result.state == "failed"
+    assert 'test "reached" before "local_minimum"' in result.message
