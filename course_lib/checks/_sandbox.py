@@ -9,7 +9,6 @@ and warnings; and temporary replacements in the student's globals and library at
 from __future__ import annotations
 
 import ctypes
-import functools
 import io
 import linecache
 import os
@@ -20,7 +19,6 @@ import tempfile
 import threading
 import time
 import warnings
-from collections.abc import Iterable
 from typing import Any
 
 
@@ -418,31 +416,6 @@ class _Swap:
             else:
                 delattr(owner, name)
         self.undo.clear()
-
-
-def _forbid(swap: _Swap, fn: Any, forbidden: Iterable[tuple[Any, str]], state: _State) -> None:
-    namespace = getattr(fn, "__globals__", None)
-    for owner, attr in forbidden:
-        original = getattr(owner, attr)
-        label = f"{getattr(owner, '__name__', type(owner).__name__)}.{attr}"
-
-        def refuse(*args: Any, _original: Any = original, _label: str = label, **kw: Any) -> Any:
-            caller = sys._getframe(1).f_globals.get("__name__", "")
-            if caller == "course_lib" or caller.startswith("course_lib."):
-                return _original(*args, **kw)  # the library's own use of it is fine
-            # record and go on: raising here could be swallowed by a student's bare `except`
-            state.forbidden_used = _label
-            return _original(*args, **kw)
-
-        swap.set(
-            owner,
-            attr,
-            refuse if not isinstance(owner, type) else functools.wraps(original)(refuse),
-        )
-        if isinstance(namespace, dict):
-            for name, value in list(namespace.items()):
-                if value is original:
-                    swap.set(namespace, name, refuse, mapping=True)
 
 
 def _one_line(text: str, limit: int) -> str:

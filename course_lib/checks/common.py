@@ -3,11 +3,13 @@ helpers in place of the student's own, slip matching, and small shared cases.
 
 Three mechanisms keep a grade honest:
 
-* :func:`run` calls the student's function through :func:`harness.call` while the library
-  entry points the exercise forbids (``Arm.forward``, ``collides``, ``build_cspace``, ...)
-  are replaced by spies; an answer that calls one is refused with a sentence saying the
-  exercise asks the student to write it. The check computes its own reference values
-  outside that window (or inside :func:`reference`, which the spies ignore).
+* :func:`run` (:func:`harness.call` under the name the course's checks use; the spies are
+  :func:`harness.forbidding`, re-exported here with :func:`reference`) calls the student's
+  function while the library entry points the exercise forbids (``Arm.forward``,
+  ``collides``, ``build_cspace``, ...) are replaced by spies; an answer that calls one is
+  refused with a sentence saying the exercise asks the student to write it. The check
+  computes its own reference values outside that window (or inside :func:`reference`,
+  which the spies ignore).
 * :func:`run` also puts the course's reference for each earlier exercise's function
   (``descent_step``, ``is_local_minimum``, ``path_length_workspace``, ...) in place of the
   student's own during the call, so an exercise is graded on its own; :func:`helper_note`
@@ -30,21 +32,20 @@ your tip calls `Arm.forward` for a test arm; the exercise asks you to write that
 from __future__ import annotations
 
 import functools
-import sys
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .harness import Fail, Todo, as_number, call, check
+from .harness import Fail, Target, Todo, as_number, call, check, forbidding, reference
 
 __all__ = [
     "check",
     "run",
     "forbidding",
     "reference",
+    "Target",
     "helper_note",
     "with_note",
     "matching_slip",
@@ -64,45 +65,6 @@ __all__ = [
 # Forbidden library calls
 # ---------------------------------------------------------------------------------------
 
-#: A forbidden entry point: ``(owner, attribute, how the message names it)``; the owner is
-#: a class or a module path (``"course_lib.cspace"``).
-Target = tuple[Any, str, str]
-
-_EXEMPT = [0]  # > 0 while a reference of the course runs: spies let it through
-
-
-def _module(path: str) -> Any:
-    __import__(path)
-    return sys.modules[path]
-
-
-def _targets(names: Sequence[str]) -> tuple[Target, ...]:
-    """``"Arm.forward"``, ``"course_lib.cspace:collides"`` or a notebook's function name
-    ``"wave_by_hand"`` (owner None) -> owner, attribute, label."""
-    from ..geometry import Circle, Rectangle, Workspace
-    from ..kinematics import Arm
-    from ..scenarios import Scenario
-
-    classes = {
-        "Arm": Arm,
-        "Circle": Circle,
-        "Rectangle": Rectangle,
-        "Workspace": Workspace,
-        "Scenario": Scenario,
-    }
-    out = []
-    for name in names:
-        if "." not in name and ":" not in name:  # a function of the student's notebook
-            out.append((None, name, name))
-        elif ":" in name:
-            path, attr = name.split(":")
-            out.append((path, attr, attr))
-        else:
-            cls, attr = name.split(".")
-            out.append((classes[cls], attr, name))
-    return tuple(out)
-
-
 FORWARD_INVERSE = ("Arm.forward", "Arm.inverse")
 COLLISION_TESTS = (
     "course_lib.cspace:collides",
@@ -117,80 +79,6 @@ WAVE = (
     "course_lib.wavefront:wave_labels",
     "course_lib.wavefront:wave_path",
 )
-
-
-@contextmanager
-def forbidding(names: Sequence[str], globals_: dict | None) -> Iterator[list[str]]:
-    """Replace the named entry points by spies; yield the list of those called.
-
-    Module functions are replaced wherever ``course_lib`` (or the student's namespace
-    ``globals_``) holds them, so ``from course_lib.cspace import collides`` is caught too.
-    A spy records the call and then does the real work, so a student's ``try``/``except``
-    cannot hide it. Everything is restored on exit.
-    """
-    used: list[str] = []
-    undo: list[tuple[Any, str, Any, bool]] = []  # (namespace, name, old value, is a dict)
-
-    def spy(original: Callable[..., Any], label: str) -> Callable[..., Any]:
-        @functools.wraps(original)
-        def spying(*args: Any, **kwargs: Any) -> Any:
-            if not _EXEMPT[0] and label not in used:
-                used.append(label)
-            return original(*args, **kwargs)
-
-        return spying
-
-    try:
-        for owner, attr, label in _targets(names):
-            if owner is None:
-                if globals_ is not None and callable(globals_.get(attr)):
-                    undo.append((globals_, attr, globals_[attr], True))
-                    globals_[attr] = spy(globals_[attr], label)
-            elif isinstance(owner, str):
-                try:
-                    module = _module(owner)
-                except ImportError:  # pragma: no cover - an optional module
-                    continue
-                original = getattr(module, attr, None)
-                if original is None:
-                    continue
-                fake = spy(original, label)
-                homes = [
-                    vars(m) for n, m in list(sys.modules.items()) if n.startswith("course_lib")
-                ]
-                if globals_ is not None:
-                    homes.append(globals_)
-                for home in homes:
-                    for key, value in list(home.items()):
-                        if value is original:
-                            undo.append((home, key, value, True))
-                            home[key] = fake
-            else:
-                original = vars(owner)[attr]
-                undo.append((owner, attr, original, False))
-                setattr(owner, attr, spy(original, label))
-        yield used
-    finally:
-        for home, key, value, is_dict in reversed(undo):
-            if is_dict:
-                home[key] = value
-            else:
-                setattr(home, key, value)
-
-
-def reference(fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Wrap a course reference so that the forbidden-call spies ignore what it calls."""
-
-    @functools.wraps(fn)
-    def exempt(*args: Any, **kwargs: Any) -> Any:
-        _EXEMPT[0] += 1
-        try:
-            return fn(*args, **kwargs)
-        finally:
-            _EXEMPT[0] -= 1
-
-    exempt.course_reference = True  # type: ignore[attr-defined]
-    return exempt
 
 
 # ---------------------------------------------------------------------------------------
@@ -213,37 +101,9 @@ def run(
     forbidden: Sequence[str] = (),
     helpers: Mapping[str, Callable[..., Any]] | None = None,
 ) -> Any:
-    """:func:`harness.call` with ``forbidden`` entry points spied on and ``helpers`` lent.
-
-    The helpers go through ``call(..., helpers=...)``, each wrapped by :func:`reference` so
-    that what the course's helper calls is never counted against the student. The spies
-    here, unlike ``call(..., forbidden=...)``, record a call without raising (a bare
-    ``except`` cannot hide it) and replace the entry point wherever ``course_lib`` holds it
-    (``course_lib.collides``, ``scenarios.gradient_descent``), so every spelling is caught.
-
-    Raises
-    ------
-    Fail
-        When the student's code called a forbidden entry point (before any other verdict,
-        whatever the call returned or raised), or as :func:`harness.call` does.
-    """
-    lent = {name: reference(ref) for name, ref in (helpers or {}).items()}
-    outcome: BaseException | None = None
-    value = None
-    with forbidding(forbidden, _globals(fn)) as used:
-        try:
-            value = call(fn, fname, where, *args, helpers=lent)
-        except (Fail, Todo) as exc:
-            outcome = exc
-    if used:
-        names = " and ".join(f"`{u}`" for u in used)
-        raise Fail(
-            f"your {fname} calls {names} {where}; the exercise asks you to write that part "
-            "yourself."
-        )
-    if outcome is not None:
-        raise outcome
-    return value
+    """:func:`harness.call`, under the name the course's checks use (a thin alias: ``call``
+    takes the same ``forbidden`` spellings and lends the same ``helpers``)."""
+    return call(fn, fname, where, *args, forbidden=forbidden, helpers=helpers)
 
 
 def _names_used(fn: Any) -> set[str]:

@@ -101,7 +101,8 @@ import os
 import re
 import sys
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ParamSpec
@@ -113,7 +114,6 @@ from ..kinematics import Arm
 from . import _worker
 from ._sandbox import (
     _Capture,
-    _forbid,
     _Forbidden,
     _Interrupted,
     _local,
@@ -124,6 +124,36 @@ from ._sandbox import (
     _Swap,
     _Watchdog,
 )
+
+__all__ = [
+    "TIME_LIMIT",
+    "STRICT_ENV",
+    "strict",
+    "strict_reason",
+    "CheckResult",
+    "CheckFailed",
+    "Todo",
+    "Fail",
+    "check",
+    "call",
+    "forbidding",
+    "reference",
+    "Target",
+    "plain",
+    "as_number",
+    "as_point",
+    "as_bool",
+    "need_function",
+    "close",
+    "clean",
+    "show",
+    "num",
+    "vec",
+    "deg",
+    "config",
+    "arm_text",
+    "returned_none",
+]
 
 #: Seconds all the calls of one check together may take before the check stops the student's
 #: code (below nbgrader's 30-s cell timeout).
@@ -339,13 +369,157 @@ class Fail(Exception):
     """Raise with one sentence, the hint included, when the student's answer is wrong."""
 
 
+#: A forbidden entry point: ``(owner, attribute, how the message names it, whether the
+#: library may still call it)``; the owner is a class, a module path (``"course_lib.cspace"``)
+#: or None (a function of the student's notebook).
+Target = tuple[Any, str, str, bool]
+
+_EXEMPT = [0]  # > 0 while a reference of the course runs: spies let it through
+
+
+def _module(path: str) -> Any:
+    __import__(path)
+    return sys.modules[path]
+
+
+def _targets(names: Iterable[str | tuple[Any, str]]) -> tuple[Target, ...]:
+    """``"Arm.forward"``, ``"course_lib.cspace:collides"``, a notebook's function name
+    ``"wave_by_hand"`` (owner None), or an ``(object, attribute)`` pair -> owner, attribute,
+    label, and whether the library may still call it (for a pair, as ``call`` documents)."""
+    from ..geometry import Circle, Rectangle, Workspace
+    from ..kinematics import Arm
+    from ..scenarios import Scenario
+
+    classes = {
+        "Arm": Arm,
+        "Circle": Circle,
+        "Rectangle": Rectangle,
+        "Workspace": Workspace,
+        "Scenario": Scenario,
+    }
+    out: list[Target] = []
+    for name in names:
+        if not isinstance(name, str):
+            owner, attr = name
+            label = f"{getattr(owner, '__name__', type(owner).__name__)}.{attr}"
+            if isinstance(owner, type):
+                out.append((owner, attr, label, True))
+            else:  # a module: wherever it is held
+                out.append((owner.__name__, attr, label, True))
+        elif "." not in name and ":" not in name:  # a function of the student's notebook
+            out.append((None, name, name, False))
+        elif ":" in name:
+            path, attr = name.split(":")
+            out.append((path, attr, attr, False))
+        else:
+            cls, attr = name.split(".")
+            out.append((classes[cls], attr, name, False))
+    return tuple(out)
+
+
+@contextmanager
+def forbidding(
+    names: Iterable[str | tuple[Any, str]], globals_: dict | None
+) -> Iterator[list[str]]:
+    """Replace the named entry points by spies; yield the list of those called.
+
+    The one way a check forbids a library call (:func:`call` uses it). ``names`` are
+    ``"Arm.forward"``, ``"course_lib.cspace:collides"``, a notebook's function name, or
+    ``(object, attribute)`` pairs (which the library itself may still call). Module functions
+    are replaced wherever ``course_lib`` (or the student's namespace ``globals_``) holds
+    them, so ``from course_lib.cspace import collides`` is caught too. A spy records the call
+    and then does the real work, so a student's ``try``/``except`` cannot hide it; calls made
+    inside a course :func:`reference` are not counted. Everything is restored on exit.
+
+    Examples
+    --------
+    >>> with forbidding(["Arm.forward"], None) as used:
+    ...     _ = Arm(1, 1).forward(0.0, 0.0)
+    >>> used
+    ['Arm.forward']
+    """
+    used: list[str] = []
+    undo: list[tuple[Any, str, Any, bool]] = []  # (namespace, name, old value, is a dict)
+
+    def spy(original: Callable[..., Any], label: str, library: bool) -> Callable[..., Any]:
+        @functools.wraps(original)
+        def spying(*args: Any, **kwargs: Any) -> Any:
+            if not _EXEMPT[0] and label not in used:
+                caller = sys._getframe(1).f_globals.get("__name__", "") if library else ""
+                if not (caller == "course_lib" or caller.startswith("course_lib.")):
+                    used.append(label)
+            return original(*args, **kwargs)
+
+        return spying
+
+    try:
+        for owner, attr, label, library in _targets(names):
+            if owner is None:
+                if globals_ is not None and callable(globals_.get(attr)):
+                    undo.append((globals_, attr, globals_[attr], True))
+                    globals_[attr] = spy(globals_[attr], label, library)
+            elif isinstance(owner, str):
+                try:
+                    module = _module(owner)
+                except ImportError:  # pragma: no cover - an optional module
+                    continue
+                original = getattr(module, attr, None)
+                if original is None:
+                    continue
+                fake = spy(original, label, library)
+                homes = [
+                    vars(m) for n, m in list(sys.modules.items()) if n.startswith("course_lib")
+                ]
+                if globals_ is not None:
+                    homes.append(globals_)
+                for home in homes:
+                    for key, value in list(home.items()):
+                        if value is original:
+                            undo.append((home, key, value, True))
+                            home[key] = fake
+            else:
+                original = vars(owner)[attr]
+                undo.append((owner, attr, original, False))
+                setattr(owner, attr, spy(original, label, library))
+        yield used
+    finally:
+        for home, key, value, is_dict in reversed(undo):
+            if is_dict:
+                home[key] = value
+            else:
+                setattr(home, key, value)
+
+
+def reference(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Wrap a course reference so that the forbidden-call spies ignore what it calls.
+
+    Examples
+    --------
+    >>> with forbidding(["Arm.forward"], None) as used:
+    ...     _ = reference(lambda: Arm(1, 1).forward(0.0, 0.0))()
+    >>> used
+    []
+    """
+
+    @functools.wraps(fn)
+    def exempt(*args: Any, **kwargs: Any) -> Any:
+        _EXEMPT[0] += 1
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            _EXEMPT[0] -= 1
+
+    exempt.course_reference = True  # type: ignore[attr-defined]
+    return exempt
+
+
 def call(
     fn: Callable[..., Any],
     fname: str,
     where: str,
     *args: Any,
     helpers: Mapping[str, Any] | None = None,
-    forbidden: Iterable[tuple[Any, str]] = (),
+    forbidden: Iterable[str | tuple[Any, str]] = (),
 ) -> Any:
     """Call the student's ``fn(*args)`` and turn every way it can go wrong into a verdict.
 
@@ -363,9 +537,12 @@ def call(
         Names in the student's globals to stand in for during the call, e.g.
         ``{"is_local_minimum": reference}``, so that an exercise built on an earlier one is
         graded on its own.
-    forbidden : iterable of (object, attribute name), optional
-        Library calls the exercise asks the student not to use, e.g. ``[(Arm, "forward")]``;
-        using one fails the check with a sentence saying so (the library may still use them).
+    forbidden : iterable of str or (object, attribute name), optional
+        Library calls the exercise asks the student not to use: ``"Arm.forward"``,
+        ``"course_lib.cspace:collides"`` (caught wherever ``course_lib`` or the student's
+        globals hold it), a notebook's function name, or ``(Arm, "forward")`` (which the
+        library itself may still call); using one fails the check with a sentence saying so,
+        before any other verdict (see :func:`forbidding`).
 
     Returns
     -------
@@ -391,6 +568,42 @@ def call(
     ...     print(exc)
     your f raised SystemExit: 1 when called; return a value instead of ending the program.
     """
+    lent = {
+        name: reference(ref) if callable(ref) and not hasattr(ref, "course_reference") else ref
+        for name, ref in (helpers or {}).items()
+    }
+    forbidden = tuple(forbidden)
+    if not forbidden:
+        return _call(fn, fname, where, args, lent)
+    outcome: BaseException | None = None
+    value = None
+    with forbidding(forbidden, _globals(fn)) as used:
+        try:
+            value = _call(fn, fname, where, args, lent)
+        except (Fail, Todo) as exc:
+            outcome = exc
+    if used:
+        names = " and ".join(f"`{u}`" for u in used)
+        raise Fail(
+            f"your {fname} calls {names} {where}; the exercise asks you to write that part "
+            "yourself."
+        )
+    if outcome is not None:
+        raise outcome
+    return value
+
+
+def _globals(fn: Any) -> dict | None:
+    while isinstance(fn, functools.partial):
+        fn = fn.func
+    g = getattr(fn, "__globals__", None)
+    return g if isinstance(g, dict) else None
+
+
+def _call(
+    fn: Callable[..., Any], fname: str, where: str, args: tuple[Any, ...], helpers: Mapping
+) -> Any:
+    """One guarded call of the student's ``fn(*args)`` (see :func:`call`)."""
     state = _state(TIME_LIMIT)
     own_state = getattr(_local, "state", None) is None
     if own_state:
@@ -413,7 +626,6 @@ def call(
                 if isinstance(namespace, dict):
                     for name, helper in helpers.items():
                         swap.set(namespace, name, helper, mapping=True)
-            _forbid(swap, fn, forbidden, state)
             if watch is not None:
                 before = watch.snapshot()
             watchdog.arm(sys._getframe())
