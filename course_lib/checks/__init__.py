@@ -43,7 +43,10 @@ its cell earns no points. For other graders set ``COURSE_CHECKS_STRICT=1`` in th
 environment (``0`` turns strictness off). The mode is read from the environment the kernel
 *started* with, so student code cannot switch it; see :mod:`course_lib.checks.harness`, which
 also shows how to write a new check. ``result.assert_passed()`` raises for one result in any
-mode.
+mode. Under a grader each check runs in a clean worker process
+(:mod:`course_lib.checks._worker`), out of reach of the answer cells before it, and
+:mod:`course_lib.audit` (``course-audit``, an nbgrader preprocessor) reads the answer cells
+for what only the kernel sees.
 
 The exercises, per notebook and from easy to hard, are listed in :data:`EXERCISES`; the
 check of exercise ``name`` is ``check_<name>``.
