@@ -31,6 +31,7 @@ strings), ``"timeout"`` (data: seconds) or ``"died"`` (data: how the child ended
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import operator
 import os
@@ -181,6 +182,8 @@ class _Server:
             close_fds=True,
         )
 
+        atexit.register(self.close)  # and its end of the pipes closes with this process
+
     def alive(self) -> bool:
         return self.proc.poll() is None
 
@@ -198,6 +201,9 @@ class _Server:
         try:
             self.proc.kill()
             self.proc.wait(5)
+            for pipe in (self.proc.stdin, self.proc.stdout):
+                if pipe is not None:
+                    pipe.close()
         except Exception:  # noqa: S110 - already gone
             pass
 
