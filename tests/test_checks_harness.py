@@ -728,3 +728,31 @@ def test_kernel_interrupt_in_a_real_kernel_stops_the_check_and_the_kernel_goes_o
     finally:
         kc.stop_channels()
         km.shutdown_kernel(now=True)
+
+
+def test_one_way_to_forbid_a_call_in_either_spelling():
+    from course_lib.checks import common
+
+    def lazy(arm, alpha, beta):
+        return arm.forward(alpha, beta)[1]
+
+    messages = []
+    for forbidden in (["Arm.forward"], [(Arm, "forward")]):
+        with pytest.raises(Fail) as info:
+            call(lazy, "forward", "for a test arm", Arm(1, 1), 0.0, 0.0, forbidden=forbidden)
+        messages.append(str(info.value))
+    with pytest.raises(Fail) as info:
+        common.run(
+            lazy, "forward", "for a test arm", Arm(1, 1), 0.0, 0.0, forbidden=["Arm.forward"]
+        )
+    messages.append(str(info.value))
+    assert len(set(messages)) == 1, messages
+    assert "calls `Arm.forward` for a test arm" in messages[0]
+    assert common.forbidding is harness.forbidding and common.reference is harness.reference
+    # a pair lets the library call it; a spelling counts every call but a course reference's
+    from course_lib.checks.harness import forbidding, reference
+
+    with forbidding([(Arm, "forward")], None) as used:
+        Arm(1, 1).inverse(1.0, 1.0)  # the library's own use, if any, is not the student's
+        reference(lambda: Arm(1, 1).forward(0.0, 0.0))()
+    assert used == []
