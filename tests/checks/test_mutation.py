@@ -115,3 +115,23 @@ def test_the_checks_refuse_every_mutant_their_oracle_tells_apart(model_sources, 
         if v.status == "survived" and (name, v.mutant.ident) not in listed
     ]
     assert row.killed >= 20 and not survivors, survivors
+
+
+def test_check_mode_fails_on_an_unlisted_survivor_and_passes_otherwise(monkeypatch, capsys):
+    import tools.mutation.__main__ as command
+    from tools.mutation import Row, Verdict
+    from tools.mutation.mutator import Mutant
+
+    hole = Mutant("compare: a < b -> a <= b", "compare", "")
+    rows = [Row("relax", mutants=1, survived=1, verdicts=[Verdict(hole, "survived", "input 3")])]
+    monkeypatch.setattr(command, "run", lambda names, scale: rows)
+    monkeypatch.setattr(command, "read_survivors", lambda: {})
+    assert command.main(["--check"]) == 1
+    assert "relax | compare: a < b -> a <= b" in capsys.readouterr().out
+    assert command.main([]) == 0  # the table alone never fails
+    listed = {("relax", hole.ident): "the text allows either"}
+    monkeypatch.setattr(command, "read_survivors", lambda: listed)
+    assert command.main(["--check"]) == 0
+    rows[0].verdicts[0].status = "killed"  # a listed survivor that no longer survives
+    assert command.main(["--check"]) == 1
+    assert "no longer survive" in capsys.readouterr().out
