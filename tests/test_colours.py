@@ -10,7 +10,7 @@ just-noticeable difference. The threshold, :data:`MIN_DELTA_E`, is 15 units unde
 simulation and under normal vision: the course's marks are small (8-point markers, 1.5-point
 lines, single 2-degree cells of a map), and small areas need several times the
 just-noticeable difference to be told apart at a glance; 15 is what the course's clearly
-distinct pairs keep (free and occupied: 73 or more; path and free: 50 or more), while the
+distinct pairs keep (free and occupied: 72 or more; path and free: 50 or more), while the
 pairs a deuteranope confuses fall far below it (tab:green and tab:red: 5).
 
 Pairs that fail today are marked ``xfail(strict=True)`` with the colours proposed instead
