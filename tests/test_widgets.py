@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -1038,3 +1040,254 @@ def test_a_builder_refuses_an_argument_of_the_wrong_type_naming_it(build):
     if build is widgets.arm_explorer:
         with pytest.raises(TypeError, match="workspace"):
             build(workspace="x")
+
+
+# ------------------------------------------------- keyboard alone, and the status in words
+# Every pointer action has controls that do the same: the action on one explorer, and on a
+# fresh one only those controls (sliders, fields, buttons: all reachable by Tab, moved by
+# the arrow keys, pressed by Enter), give the same state, status line and figure.
+
+_DISC = SC.workspace.obstacles[0]
+
+
+def _arm_tip_drag(w):
+    w.drag(w.ax, [tuple(_xy(w.pose_line)[-1]), (30.0, 50.0)])
+
+
+def _arm_tip_by_keys(w):
+    target = (w.value("x"), w.value("y"))
+    w.set_values(x=30.0, y=50.0)
+    w.buttons["tip_to_target"].click()  # what Enter on the focused button does
+    w.set_values(x=target[0], y=target[1])
+
+
+def _goal_config():
+    cs = SC.cspace()
+    free = np.argwhere(~cs.occupied)
+    i, j = free[len(free) // 3]
+    return np.array([cs.alphas[i], cs.betas[j]])
+
+
+def _goal_by_keys(w):
+    q = _goal_config()
+    _, tip = SC.arm.forward(*q)
+    for elbow in ("up", "down"):  # the elbow whose inverse gives q back
+        g = np.asarray(SC.arm.inverse(*tip, elbow=elbow))
+        if np.abs(np.angle(np.exp(1j * (g - q)))).max() < 1e-6:
+            break
+    w.set_values(goal_x=float(tip[0]), goal_y=float(tip[1]), goal_elbow=elbow)
+
+
+POINTER_AND_KEYS = {
+    "arm: drag the tip": (widgets.arm_explorer, _arm_tip_drag, _arm_tip_by_keys),
+    "arm: press away from the tip": (
+        widgets.arm_explorer,
+        lambda w: w.click(w.ax, 30.0, 40.0),
+        lambda w: w.set_values(x=30.0, y=40.0),
+    ),
+    "cspace: click the C-space": (
+        widgets.cspace_explorer,
+        lambda w: w.click(w.ax_cs, 120.0, 45.0),
+        lambda w: w.set_values(alpha_deg=120.0, beta_deg=45.0),
+    ),
+    "cspace: drag the obstacle": (
+        widgets.cspace_explorer,
+        lambda w: w.drag(w.ax_ws, [_DISC.center, (_DISC.center[0] + 10, _DISC.center[1] - 5)]),
+        lambda w: w.set_values(obstacle_x=_DISC.center[0] + 10, obstacle_y=_DISC.center[1] - 5),
+    ),
+    "cspace: drag the obstacle's edge": (
+        widgets.cspace_explorer,
+        lambda w: w.drag(
+            w.ax_ws,
+            [
+                (_DISC.center[0] + _DISC.radius, _DISC.center[1]),
+                (_DISC.center[0] + _DISC.radius + 4, _DISC.center[1]),
+            ],
+        ),
+        lambda w: w.set_values(radius=_DISC.radius + 4),
+    ),
+    "descent: click the workspace for the start": (
+        widgets.descent_explorer,
+        lambda w: w.click(w.ax_ws, 25.0, 65.0),
+        lambda w: w.set_values(start_x=25.0, start_y=65.0),
+    ),
+    "wavefront: click the C-space for the goal": (
+        widgets.wavefront_explorer,
+        lambda w: (w.set_values(click="goal"), w.click(w.ax_cs, *np.degrees(_goal_config()))),
+        lambda w: (w.set_values(click="goal"), _goal_by_keys(w)),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(POINTER_AND_KEYS))
+def test_every_pointer_action_has_controls_that_do_the_same(case):
+    build, pointer, keys = POINTER_AND_KEYS[case]
+    by_mouse, by_keys = build(), build()
+    before = by_keys.message
+    pointer(by_mouse)
+    keys(by_keys)
+    assert by_keys.message != before, "the action changed nothing"
+    assert by_keys.message == by_mouse.message and by_keys.ok == by_mouse.ok
+    for name, c in by_mouse.controls.items():
+        got, want = by_keys.value(name), c.value
+        if isinstance(want, float):
+            assert got == pytest.approx(want, abs=1e-6), name
+        else:
+            assert got == want, name
+    assert _png(by_keys) == _png(by_mouse)
+
+
+def test_the_tip_button_moves_the_tip_to_the_target_and_says_when_it_cannot():
+    w = widgets.arm_explorer()
+    button = w.buttons["tip_to_target"]
+    assert button in w.children[0].children  # shown above the sliders
+    for elbow in ("up", "down"):
+        w.set_values(tip_elbow=elbow, x=60.0, y=55.0)
+        button.click()
+        _healthy(w)
+        np.testing.assert_allclose(_xy(w.pose_line)[-1], [60.0, 55.0], atol=1e-6)
+        q = SC.arm.inverse(60.0, 55.0, elbow=elbow)
+        np.testing.assert_allclose(
+            [w.value("alpha_deg"), w.value("beta_deg")], np.degrees(np.mod(q, 2 * np.pi))
+        )
+    by_mouse = widgets.arm_explorer()
+    by_mouse.drag(by_mouse.ax, [tuple(_xy(by_mouse.pose_line)[-1]), (99.0, 99.0)])
+    w.set_values(x=99.0, y=99.0)  # out of reach: the pose stays, the status says why
+    button.click()
+    _problem(w, "cannot reach", "reaches only")
+    assert w.message == by_mouse.message
+    np.testing.assert_allclose(_xy(w.pose_line)[-1], [60.0, 55.0], atol=1e-6)
+
+
+ALL_BUILDERS = [*BUILDERS, widgets.roadmap_explorer]
+
+#: A label 9em wide (the explorers' ``description_width``) holds about 17 characters of
+#: JupyterLab's 13 px widget font; the browser test measures that none is cut.
+LABEL_CHARS = 17
+
+
+@pytest.mark.parametrize("build", ALL_BUILDERS, ids=lambda b: b.__name__)
+def test_every_control_has_a_visible_label_that_fits(build):
+    import ipywidgets as W
+
+    w = build()
+    shown = [*w.controls.items(), *getattr(w, "buttons", {}).items()]
+    for name, c in shown:
+        text = c.description.strip()
+        assert text, f"{name} has no visible label"
+        assert not text.startswith("<"), name  # words, not markup
+        if isinstance(c, (W.Button, W.Checkbox)):
+            continue  # the label is the button's face, or beside the box: as wide as needed
+        assert c.style.description_width == "9em", name
+        assert len(text) <= LABEL_CHARS, f"{name}: {text!r} would be cut in a 9em label"
+
+
+def _numbers(pattern: str, text: str) -> list[float]:
+    m = re.search(pattern, text)
+    assert m, (pattern, text)
+    return [float(g) for g in m.groups()]
+
+
+@pytest.mark.parametrize("pose", [(133.0, 33.0), (100.0, 0.0)], ids=["free", "colliding"])
+def test_arm_status_says_the_pose_the_tip_and_whether_it_collides(pose):
+    from course_lib.cspace import collides
+
+    w = widgets.arm_explorer()
+    w.set_values(alpha_deg=pose[0], beta_deg=pose[1])
+    text = w.message
+    a, b, x, y = _numbers(
+        r"^Pose \(alpha, beta\) = \(([\d.]+), ([\d.]+)\) deg: the tip is at "
+        r"\((-?[\d.]+), (-?[\d.]+)\)",
+        text,
+    )
+    assert (a, b) == pose
+    _, tip = SC.arm.forward(*np.radians(pose))
+    assert (x, y) == pytest.approx(tuple(tip), abs=0.051)
+    hit = bool(collides(SC.arm, SC.workspace, *np.radians(pose)))
+    assert hit == (pose == (100.0, 0.0))  # the straight arm at 100 deg crosses the disc
+    assert ("the arm collides with an obstacle" in text) == hit, text
+    assert ("the arm is clear of the obstacles" in text) == (not hit), text
+    assert text.count(". ") <= 1  # one or two sentences
+
+
+@pytest.mark.parametrize("pose", [(133.0, 33.0), (100.0, 0.0)], ids=["free", "colliding"])
+def test_cspace_status_says_the_pose_the_tip_and_whether_it_collides(pose):
+    w = widgets.cspace_explorer()
+    w.set_values(alpha_deg=pose[0], beta_deg=pose[1])
+    text = w.message
+    a, b, x, y = _numbers(
+        r"the pose \((\d+), (\d+)\) deg puts the tip at \((-?[\d.]+), (-?[\d.]+)\)", text
+    )
+    assert (a, b) == pose
+    _, tip = SC.arm.forward(*np.radians(pose))
+    assert (x, y) == pytest.approx(tuple(tip), abs=0.051)
+    free = bool(w.cs.is_free(np.radians(pose)))
+    assert ("is free (purple): no collision" in text) == free, text
+    assert ("the arm collides" in text) == (not free), text
+
+
+def test_field_status_names_the_goal_pose():
+    w = widgets.field_explorer()
+    g = np.degrees(np.mod(SC.goal_q(), 2 * np.pi))
+    assert f"The goal (the star) is the pose ({g[0]:.0f}, {g[1]:.0f}) deg." in w.message
+
+
+def _length_deg(path: np.ndarray) -> float:
+    d = (np.diff(np.degrees(path), axis=0) + 180.0) % 360.0 - 180.0
+    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+
+
+def _deg_pair(q) -> tuple[float, float]:
+    d = np.degrees(np.mod(np.asarray(q, dtype=float), 2 * np.pi))
+    return float(f"{d[0]:.0f}"), float(f"{d[1]:.0f}")
+
+
+def _assert_route_in_words(w, text: str) -> None:
+    path = w.result.path
+    a0, b0, j, a1, b1, x, y, ga, gb = _numbers(
+        r"From the start \((\d+), (\d+)\) deg the arm moves (\d+) deg in the joints to "
+        r"\((\d+), (\d+)\) deg, tip at \((-?[\d.]+), (-?[\d.]+)\); the goal is "
+        r"\((\d+), (\d+)\) deg\.$",
+        text,
+    )
+    assert (a0, b0) == _deg_pair(path[0]) and (a1, b1) == _deg_pair(path[-1])
+    assert abs(j - _length_deg(path)) <= 0.5
+    _, tip = w.arm.forward(*path[-1])
+    assert (x, y) == pytest.approx(tuple(tip), abs=0.051)
+    goal = (w.value("goal_x"), w.value("goal_y"))
+    assert (ga, gb) == _deg_pair(w.arm.inverse(*goal, elbow=w.value("goal_elbow")))
+
+
+@pytest.mark.parametrize(
+    "setup, outcome",
+    [(None, "reached the goal"), ("LOCAL_MINIMUM", "stuck in a local minimum")],
+)
+def test_descent_status_says_the_outcome_the_length_and_the_poses(setup, outcome):
+    sc = None if setup is None else scenarios.ALL[setup]
+    w = widgets.descent_explorer(sc)
+    r = w.result
+    want = {"reached": "reached the goal", "local_minimum": "stuck in a local minimum"}
+    assert want[r.status] == outcome  # the scenario gives the outcome the case names
+    text = w.message
+    assert text.startswith(f"descent: {outcome} ") and f" {len(r.path) - 1} steps. " in text
+    _assert_route_in_words(w, text)
+
+
+def test_wavefront_status_says_the_outcome_the_length_the_check_and_the_poses():
+    from course_lib.wavefront import first_collision
+
+    w = widgets.wavefront_explorer()
+    r = w.result
+    text = w.message
+    assert r.reached and text.startswith(f"wave-front: reached the goal in {len(r.path) - 1} ")
+    clear = first_collision(SC.arm, SC.workspace, r.path) is None
+    assert ("the dense re-check finds no collision" in text) == clear
+    _assert_route_in_words(w, text)
+    w.set_values(goal_x=95.0, goal_y=95.0)  # out of reach: a sentence, no route
+    assert not w.ok and "out of the arm's reach" in w.message
+
+
+def test_status_texts_are_the_same_on_every_build():
+    """Deterministic (no timings): notebooks store the status line and nbval compares it."""
+    for build in ALL_BUILDERS:
+        assert build().message == build().message, build.__name__

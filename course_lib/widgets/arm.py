@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import ipywidgets as W
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle as CirclePatch
@@ -60,7 +61,18 @@ class _ArmExplorer(Explorer):
         dynamic = [*self.reach, self.pose_line, self.up_line, self.down_line, self.target]
         dynamic.append(self.wish)
         columns = [["alpha_deg", "beta_deg", "l1", "l2"], ["x", "y", "tip_elbow"]]
-        super().__init__(controls, fig, columns=columns, dynamic=dynamic)
+        # the keyboard's way to drag the tip: put the target where the tip should go (the
+        # target sliders), then this button moves the tip there as a drag would
+        self.buttons = {
+            "tip_to_target": W.Button(
+                description="move the tip to the target",
+                tooltip="Put the tip on the target by inverse kinematics (elbow: drag elbow)",
+                layout=W.Layout(width="16em"),
+            )
+        }
+        self.buttons["tip_to_target"].on_click(lambda _: self.tip_to_target())
+        header = [W.HBox(list(self.buttons.values()))]
+        super().__init__(controls, fig, columns=columns, dynamic=dynamic, header=header)
         self._grab: str | None = None
         self.update()
 
@@ -89,7 +101,12 @@ class _ArmExplorer(Explorer):
         self.pose_line.set_data(xy[:, 0], xy[:, 1])
         self.pose_line.set_visible(True)
         hit = bool(collides(arm, self.workspace, a, b))
-        tip = f"Tip at ({xy[2, 0]:.1f}, {xy[2, 1]:.1f})" + (" (collides)" if hit else "")
+        tip = (
+            f"Pose (alpha, beta) = ({_deg(a):.1f}, {_deg(b):.1f}) deg: the tip is at "
+            f"({xy[2, 0]:.1f}, {xy[2, 1]:.1f}) and the arm "
+            + ("collides with an obstacle or a wall" if hit else "is clear of the obstacles")
+            + "."
+        )
         try:
             qu = np.array(arm.inverse(x, y, elbow="up"), dtype=float)
             qd = np.array(arm.inverse(x, y, elbow="down"), dtype=float)
@@ -97,7 +114,7 @@ class _ArmExplorer(Explorer):
             d = float(np.hypot(x - self.base[0], y - self.base[1]))
             lo, hi = arm.reach
             raise Problem(
-                f"{tip}; target ({x:.1f}, {y:.1f}) is unreachable: it is {d:.1f} from the base "
+                f"{tip} Target ({x:.1f}, {y:.1f}) is unreachable: it is {d:.1f} from the base "
                 f"and this arm reaches only {lo:.1f} to {hi:.1f}."
             ) from None
         for line, q in ((self.up_line, qu), (self.down_line, qd)):
@@ -105,7 +122,7 @@ class _ArmExplorer(Explorer):
             line.set_data(xy[:, 0], xy[:, 1])
             line.set_visible(True)
         return (
-            f"{tip}; target ({x:.1f}, {y:.1f}): elbow up (alpha, beta) = "
+            f"{tip} Target ({x:.1f}, {y:.1f}): elbow up (alpha, beta) = "
             f"({_deg(qu[0]):.1f}, {_deg(qu[1]):.1f}) deg, elbow down "
             f"({_deg(qd[0]):.1f}, {_deg(qd[1]):.1f}) deg."
         )
@@ -129,6 +146,11 @@ class _ArmExplorer(Explorer):
             self.move_tip(x, y)
         if kind == "up":
             self._grab = None
+
+    def tip_to_target(self) -> None:
+        """Put the tip on the target (the ``x``, ``y`` sliders), as dragging the tip there
+        does: the keyboard's way to move the tip (the "move the tip to the target" button)."""
+        self.move_tip(self.value("x"), self.value("y"))
 
     def move_tip(self, x: float, y: float) -> None:
         """Put the tip at ``(x, y)`` by inverse kinematics (elbow ``tip_elbow``); a point out
@@ -167,7 +189,11 @@ def arm_explorer(arm: Arm | None = None, workspace: Workspace | None = None) -> 
     dashed. A target outside the reachable annulus (dotted circles) or a zero link length
     is reported on the status line. In the figure: press near the tip and drag, and the arm
     follows by inverse kinematics with the ``tip_elbow`` branch (a point out of reach rings
-    the reach circles in red and says so); press elsewhere to move the target there.
+    the reach circles in red and says so); press elsewhere to move the target there. With
+    the keyboard alone: set the target by its sliders, then the button "move the tip to the
+    target" (``w.tip_to_target()``) moves the tip there as a drag would. The status line
+    gives the pose in degrees, the tip's position, whether the arm collides, and the
+    target's two inverse solutions.
 
     Parameters
     ----------
@@ -191,7 +217,11 @@ def arm_explorer(arm: Arm | None = None, workspace: Workspace | None = None) -> 
     >>> w.ok, "unreachable" in w.message
     (False, True)
     >>> w.move_tip(50.0, 70.0)  # straight up from the base (50, 10), 60 away
-    >>> w.message.startswith("Tip at (50.0, 70.0)")
+    >>> w.message.startswith("Pose (alpha, beta) = (121.0, 62.0) deg: the tip is at (50.0, 70.0)")
+    True
+    >>> w.set_values(x=20.0, y=40.0)
+    >>> w.tip_to_target()  # the keyboard's drag of the tip
+    >>> "the tip is at (20.0, 40.0)" in w.message
     True
     """
     sc = scenarios.DEFAULT

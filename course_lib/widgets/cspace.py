@@ -328,12 +328,17 @@ class _CSpaceExplorer(Explorer):
         self.arm_line.set_visible(True)
         free = bool(cs.is_free(q))
         share = 100.0 * cs.occupied.mean()
-        where = "free (purple)" if free else "occupied (yellow): the arm collides"
+        where = (
+            "free (purple): no collision"
+            if free
+            else "occupied (yellow): the arm collides with an obstacle or a wall"
+        )
         n_ob = len(self.obstacles)
         return (
             f"C-space {cs.n} x {cs.n} at {cs.resolution_deg:g} deg, {share:.1f}% occupied "
             f"({n_ob} obstacle{'' if n_ob == 1 else 's'}); "
-            f"the pose ({a_deg % 360:.0f}, {b_deg % 360:.0f}) deg is {where}."
+            f"the pose ({a_deg % 360:.0f}, {b_deg % 360:.0f}) deg puts the tip at "
+            f"({xy[2, 0]:.1f}, {xy[2, 1]:.1f}) and is {where}."
         )
 
     # ------------------------------------------------------------ the mouse

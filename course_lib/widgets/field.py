@@ -249,10 +249,12 @@ class _FieldExplorer(Explorer):
         self.contour_levels = levels
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
+        g = np.degrees(np.mod(self.goal, 2 * np.pi))
         return (
             f"Potential ({task.aggregate} of the repulsive terms) is {u[i, j]:.3g} in the grid "
             f"cell nearest the goal and up to {u[free].max():.3g} on free cells; both plots "
-            f"show it divided by the cut at {top:.3g}."
+            f"show it divided by the cut at {top:.3g}. The goal (the star) is the pose "
+            f"({g[0]:.0f}, {g[1]:.0f}) deg."
         )
 
 

@@ -15,6 +15,7 @@ from .. import plotting as P
 from .. import scenarios
 from ..descent import gradient_descent
 from ..kinematics import UnreachableError
+from ..paths import joint_length
 from ..wavefront import first_collision, wavefront, wavefront_path
 from ._base import Explorer, Problem, _checkbox, _new_figure, _scenario, _slider, _toggle
 from .field import _gain_slider, _rho0
@@ -29,6 +30,16 @@ def _describe_descent(status: str, steps: int) -> str:
         "collision": f"descent: ran into an obstacle after {steps} steps.",
         "max_iterations": f"descent: gave up after {steps} steps without reaching the goal.",
     }.get(status, f"descent: {status} after {steps} steps.")
+
+
+def _pose(q: np.ndarray) -> str:
+    """A configuration (radians) in words: its angles in degrees, 0 to 360."""
+    d = np.degrees(np.mod(np.asarray(q, dtype=float), 2 * np.pi))
+    return f"({d[0]:.0f}, {d[1]:.0f}) deg"
+
+
+def _cap(text: str) -> str:
+    return text[:1].upper() + text[1:]
 
 
 class _PlannerExplorer(Explorer):
@@ -161,6 +172,16 @@ class _PlannerExplorer(Explorer):
             **{f"{end}_x": float(tip[0]), f"{end}_y": float(tip[1]), f"{end}_elbow": elbow}
         )
 
+    def _route(self, path: np.ndarray, goal: np.ndarray) -> str:
+        """The path in words: the poses it joins (degrees), its length in the joints and
+        where the tip ends."""
+        _, tip = self.arm.forward(path[-1, 0], path[-1, 1])
+        return (
+            f"from the start {_pose(path[0])} the arm moves "
+            f"{np.degrees(joint_length(path)):.0f} deg in the joints to {_pose(path[-1])}, "
+            f"tip at ({tip[0]:.1f}, {tip[1]:.1f}); the goal is {_pose(goal)}"
+        )
+
     def _show_path(self, path: np.ndarray) -> None:
         d = P.path_deg_for_plot(path)
         self.path_line.set_data(d[:, 0], d[:, 1])
@@ -191,7 +212,7 @@ class _DescentExplorer(_PlannerExplorer):
 
     def _compute(self) -> str:
         self._place_markers()
-        self._end("goal")  # checked first: its marker shows even if the start fails
+        goal = self._end("goal")  # checked first: its marker shows even if the start fails
         start = self._end("start")
         step = np.radians(self.value("step_deg"))
         if step <= 0:
@@ -207,7 +228,8 @@ class _DescentExplorer(_PlannerExplorer):
         result = gradient_descent(field, start, step)
         self.result = result
         self._show_path(result.path)
-        return _describe_descent(result.status, len(result.path) - 1)
+        outcome = _describe_descent(result.status, len(result.path) - 1)
+        return f"{outcome} {_cap(self._route(result.path, goal))}."
 
 
 def descent_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
@@ -350,7 +372,10 @@ class _WavefrontExplorer(_PlannerExplorer):
             if bad is None
             else f"but the dense re-check finds a collision in step {bad}"
         )
-        return f"wave-front: reached the goal in {steps} grid steps; {check}."
+        return (
+            f"wave-front: reached the goal in {steps} grid steps; {check}. "
+            f"{_cap(self._route(result.path, goal))}."
+        )
 
 
 def wavefront_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
