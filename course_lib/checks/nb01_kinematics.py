@@ -40,6 +40,34 @@ def _frozen(a: Any) -> NDArray:
     return out
 
 
+def _inputs_kept(body: Callable[..., str]) -> Callable[..., str]:
+    """Wrap a check's body: a verdict caused by writing into a read-only input says so.
+
+    >>> def body(fn):
+    ...     raise Fail("your f raised ValueError: assignment destination is read-only.")
+    >>> try:
+    ...     _inputs_kept(body)(None)
+    ... except Fail as exc:
+    ...     print("work on a copy" in str(exc))
+    True
+    """
+
+    @functools.wraps(body)
+    def keeping(*args: Any, **kwargs: Any) -> str:
+        try:
+            return body(*args, **kwargs)
+        except Fail as exc:
+            if "read-only" not in str(exc) or "wrote into" in str(exc):
+                raise
+            raise Fail(
+                str(exc).rstrip(".") + ". The check hands your function read-only arrays, and "
+                "it wrote into one of its inputs: work on a copy (np.array(x)), never change "
+                "what you were given."
+            ) from None
+
+    return keeping
+
+
 def _apart(got: float, expected: float) -> tuple[str, str]:
     """Both numbers with enough digits to tell them apart (as :func:`num` when it can).
 
@@ -180,6 +208,7 @@ def _as_pose_rows(value: Any, m: int, where: str) -> tuple[NDArray, NDArray]:
 
 
 @check("forward")
+@_inputs_kept
 def check_forward(forward: Callable[[Arm, Any, Any], Any]) -> str:
     """Check ``forward(arm, alpha, beta) -> (elbow, tip)`` for many poses at once.
 

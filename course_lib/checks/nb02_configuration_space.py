@@ -25,7 +25,7 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _frozen
+from .nb01_kinematics import _frozen, _inputs_kept
 
 
 def _line_distance(p: NDArray, q: NDArray, c: NDArray) -> float:
@@ -56,6 +56,7 @@ def _segment_cases() -> list[tuple[tuple[float, ...], ...]]:
 
 
 @check("segment_hits_circle")
+@_inputs_kept
 def check_segment_hits_circle(segment_hits_circle: Callable[..., Any]) -> str:
     """Check ``segment_hits_circle(p, q, center, radius) -> bool``.
 

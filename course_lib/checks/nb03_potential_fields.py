@@ -21,7 +21,7 @@ from .harness import (
     num,
     vec,
 )
-from .nb01_kinematics import _apart, _frozen
+from .nb01_kinematics import _apart, _frozen, _inputs_kept
 
 
 def _u_rep(q: NDArray, qk: NDArray, eta: float, rho0: float) -> float:
@@ -56,6 +56,7 @@ def _attractive_cases() -> list[tuple[NDArray, NDArray, float]]:
 
 
 @check("attractive_force")
+@_inputs_kept
 def check_attractive_force(attractive_force: Callable[..., Any]) -> str:
     """Check ``attractive_force(q, goal, zeta) -> array (2,)``: ``-zeta * (q - goal)``.
 
@@ -120,6 +121,7 @@ def _repulsive_cases() -> list[tuple[NDArray, NDArray, float, float]]:
 
 
 @check("repulsive_potential")
+@_inputs_kept
 def check_repulsive_potential(repulsive_potential: Callable[..., Any]) -> str:
     """Check ``repulsive_potential(q, qk, eta, rho0) -> float`` of one obstacle point.
 
@@ -179,6 +181,7 @@ def check_repulsive_potential(repulsive_potential: Callable[..., Any]) -> str:
 
 
 @check("repulsive_force")
+@_inputs_kept
 def check_repulsive_force(repulsive_force: Callable[..., Any]) -> str:
     """Check ``repulsive_force(q, qk, eta, rho0) -> array (2,)``, minus the gradient.
 

@@ -23,7 +23,7 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _frozen
+from .nb01_kinematics import _frozen, _inputs_kept
 
 
 def _step_cases() -> list[tuple[str, NDArray, NDArray, float]]:
@@ -288,6 +288,7 @@ def _is_local_minimum(
 
 
 @check("is_local_minimum")
+@_inputs_kept
 def check_is_local_minimum(is_local_minimum: Callable[..., Any]) -> str:
     """Check ``is_local_minimum(path, step, window, min_progress) -> bool``, a stop rule.
 
@@ -588,6 +589,7 @@ def _reference_descend(
 
 
 @check("descend")
+@_inputs_kept
 def check_descend(descend: Callable[..., Any]) -> str:
     """Check ``descend(field, start, step, max_iters) -> (status, path)``.
 

@@ -22,7 +22,7 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _frozen
+from .nb01_kinematics import _frozen, _inputs_kept
 from .nb04_gradient_descent import _descend_fields
 
 
@@ -88,6 +88,7 @@ def _lowest_neighbour(pot: NDArray, i: int, j: int) -> tuple[tuple[int, int], fl
 
 
 @check("grid_local_minima")
+@_inputs_kept
 def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
     """Check ``grid_local_minima(potential) -> list of (i, j)``.
 

@@ -20,7 +20,7 @@ from .harness import (
     returned_none,
     show,
 )
-from .nb01_kinematics import _frozen
+from .nb01_kinematics import _frozen, _inputs_kept
 
 #: The by-hand grid, row by row, as immutable bytes (the check rebuilds it from these).
 _HAND_WAVE_BYTES = bytes(
@@ -369,6 +369,7 @@ def _descend_wave_cases() -> list[tuple[str, NDArray, tuple[int, int], tuple[int
 
 
 @check("descend_wave")
+@_inputs_kept
 def check_descend_wave(descend_wave: Callable[..., Any]) -> str:
     """Check ``descend_wave(grid, start_cell) -> list of cells``, a path down the wave.
 

@@ -22,7 +22,7 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _apart, _frozen
+from .nb01_kinematics import _apart, _frozen, _inputs_kept
 
 
 def _joint_paths() -> list[tuple[str, NDArray]]:
@@ -93,6 +93,7 @@ def _as_travel(value: Any, where: str) -> NDArray:
 
 
 @check("path_length_joint")
+@_inputs_kept
 def check_path_length_joint(path_length_joint: Callable[..., Any]) -> str:
     """Check ``path_length_joint(path) -> (travel of alpha, travel of beta)``, radians.
 
@@ -183,6 +184,7 @@ def _workspace_cases() -> list[tuple[str, Arm, NDArray, int]]:
 
 
 @check("path_length_workspace")
+@_inputs_kept
 def check_path_length_workspace(path_length_workspace: Callable[..., Any]) -> str:
     """Check ``path_length_workspace(arm, path, substeps=1) -> float``, the tip's travel.
 

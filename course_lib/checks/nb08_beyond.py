@@ -22,7 +22,7 @@ from .harness import (
     returned_none,
     show,
 )
-from .nb01_kinematics import _frozen
+from .nb01_kinematics import _frozen, _inputs_kept
 
 # --------------------------------------------------------------------------- shortcut step
 
@@ -62,6 +62,7 @@ def _shortcut_cases() -> list[tuple[str, NDArray, int, dict[int, set[int]], bool
 
 
 @check("shortcut_step")
+@_inputs_kept
 def check_shortcut_step(shortcut_step: Callable[..., Any]) -> str:
     """Check ``shortcut_step(path, i, segment_free) -> int``, one step of the shortcut.
 
@@ -197,6 +198,7 @@ def _ends(a0: float, b0: float, a1: float, b1: float) -> tuple[NDArray, NDArray,
 
 
 @check("edge_free")
+@_inputs_kept
 def check_edge_free(edge_free: Callable[..., Any]) -> str:
     """Check ``edge_free(collides, p, q, max_step_deg) -> bool``, a roadmap's edge test.
 
@@ -319,6 +321,7 @@ def _random_relax_cases() -> list[tuple[str, NDArray, tuple[int, int], NDArray]]
 
 
 @check("relax")
+@_inputs_kept
 def check_relax(relax: Callable[..., Any]) -> str:
     """Check ``relax(cost, cell, occupied) -> cost``, one step of the weighted wave.
 

@@ -225,7 +225,7 @@ def test_ik_up_without_a_clamp_fails_on_the_edge_of_the_reach(models):
 
 def test_forward_that_changes_its_input_fails(models):
     result = checks.check_forward(forward_in_place)
-    assert result.state == "failed" and "read-only" in result.message
+    assert result.state == "failed" and "wrote into one of its inputs" in result.message
 
 
 def test_apart_prints_numbers_that_differ_differently():

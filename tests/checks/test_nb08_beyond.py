@@ -354,6 +354,7 @@ def test_a_missing_end_is_named():
 def test_relax_changing_its_input_fails(models):
     result = checks.check_relax(relax_in_place)
     assert result.state == "failed" and "read-only" in result.message
+    assert "work on a copy" in result.message
 
 
 def test_relax_returning_integers_is_told_so_not_about_the_far_side():
