@@ -140,6 +140,9 @@ EXPLORERS = [
     ("field", "widgets.field_explorer()", "eta", "field (03): eta"),
     ("descent", "widgets.descent_explorer()", "start x", "descent (04): start x"),
     ("wavefront", "widgets.wavefront_explorer()", "goal x", "wave-front (06): goal x"),
+    ("roadmap_k", "widgets.roadmap_explorer()", "neighbours k", "roadmap (08): k"),
+    ("roadmap_samples", "widgets.roadmap_explorer()", "samples", "roadmap (08): samples"),
+    ("roadmap_radius", "widgets.roadmap_explorer()", "radius (deg)", "roadmap (08): radius"),
 ]
 
 # In the page: watch cell ``index``, timing each key press made while it is the active cell

@@ -148,3 +148,25 @@ def test_the_explorer_imports_no_private_name_of_the_plotting_helpers():
         if alias.name.startswith("_")
     ]
     assert private == []
+
+
+def test_the_browser_benchmark_times_real_sliders_of_every_explorer():
+    """Each row of its explorer table names a slider the explorer has (the page finds the
+    slider by that label); the roadmap explorer's three are among them."""
+    import sys
+    from pathlib import Path
+
+    from course_lib import widgets
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    try:
+        import bench_widgets_browser as bench
+    finally:
+        sys.path.pop(0)
+    rows = {name: (build, description) for name, build, description, _ in bench.EXPLORERS[1:]}
+    for name in ("roadmap_k", "roadmap_samples", "roadmap_radius"):
+        assert rows[name][0] == "widgets.roadmap_explorer()", name
+    for name, (build, description) in rows.items():
+        w = eval(build, {"widgets": widgets})
+        labels = [c.description for c in w.controls.values() if hasattr(c, "step")]
+        assert description in labels, (name, description, labels)
