@@ -1226,10 +1226,12 @@ def test_cspace_status_says_the_pose_the_tip_and_whether_it_collides(pose):
     assert ("the arm collides" in text) == (not free), text
 
 
-def test_field_status_names_the_goal_pose():
+def test_field_status_names_the_field_drawn_and_the_goal_pose():
     w = widgets.field_explorer()
     g = np.degrees(np.mod(SC.goal_q(), 2 * np.pi))
     assert f"The goal (the star) is the pose ({g[0]:.0f}, {g[1]:.0f}) deg." in w.message
+    w.set_values(zeta=2.0, eta=0.02, rho0_deg=25.0, aggregate="sum")
+    assert w.message.startswith("Potential of zeta 2, eta 0.02, rho0 25.0 deg (sum of "), w.message
 
 
 def _length_deg(path: np.ndarray) -> float:

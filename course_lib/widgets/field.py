@@ -251,7 +251,9 @@ class _FieldExplorer(Explorer):
         i, j = self.cs.cell_of(self.goal)
         g = np.degrees(np.mod(self.goal, 2 * np.pi))
         return (
-            f"Potential ({task.aggregate} of the repulsive terms) is {u[i, j]:.3g} in the grid "
+            f"Potential of zeta {task.zeta:.3g}, eta {task.eta:.3g}, rho0 "
+            f"{np.degrees(task.rho0):.1f} deg ({task.aggregate} of the repulsive terms) is "
+            f"{u[i, j]:.3g} in the grid "
             f"cell nearest the goal and up to {u[free].max():.3g} on free cells; both plots "
             f"show it divided by the cut at {top:.3g}. The goal (the star) is the pose "
             f"({g[0]:.0f}, {g[1]:.0f}) deg."
