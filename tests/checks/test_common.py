@@ -78,22 +78,18 @@ def descent_step_raw(q, force, step):
 
 
 def make_descend_with(own_step):
-    """The model descend whose own descent_step is ``own_step`` and which is otherwise right."""
-    descend, _ = _descend_in({"descent_step": own_step, "is_local_minimum": stub})
-    return _Failing(descend)
-
-
-class _Failing:
-    """Wrap a passing descend so that it also fails: the note must survive into strict mode."""
-
-    def __init__(self, descend):
-        self.descend = descend
-        self.__globals__ = descend.__globals__
-        self.__code__ = descend.__code__
-
-    def __call__(self, field, start, step, max_iters):
-        status, path = self.descend(field, start, step, max_iters)
-        return ("max_iterations" if status != "max_iterations" else "reached"), path
+    """The model descend whose own descent_step is ``own_step``, wrapped by a function of the
+    same namespace that turns every status into a wrong one: the note on the student's own
+    helper must survive into strict mode."""
+    descend, ns = _descend_in({"descent_step": own_step, "is_local_minimum": stub})
+    exec(
+        "def failing(field, start, step, max_iters):\n"
+        "    uses = (descent_step, is_local_minimum)  # the helpers, as descend uses them\n"
+        "    status, path = descend(field, start, step, max_iters)\n"
+        "    return ('max_iterations' if status != 'max_iterations' else 'reached'), path\n",
+        ns,
+    )
+    return ns["failing"]
 
 
 def _descend_in(namespace: dict):
