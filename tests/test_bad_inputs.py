@@ -492,6 +492,40 @@ SKIPPED: dict[str, str] = {
     "checks.common:matching_slip": "matches a student's answers to slips: a verdict",
     "checks.common:collect": "calls a student's function on cases: a verdict",
     "checks.common:scenarios": "takes no argument",
+    # checks.harness's own __all__ (a4327af) lists the rest of the check authors' toolkit:
+    # each judges or describes a student's value (a verdict, never an error) or takes nothing
+    "checks.harness:strict": "takes no argument",
+    "checks.harness:strict_reason": "takes no argument",
+    "checks.harness:call": "calls a student's function; a bad answer is a verdict (Fail)",
+    **{
+        f"checks.harness:{name}": "judges what a student returned or passed: a verdict (Fail)"
+        for name in ("plain", "as_point", "as_bool", "need_function")
+    },
+    "checks.harness:close": "compares a student's value: any value is True or False",
+    **{
+        f"checks.harness:{name}": "describes a student's value in a message: NaN and all"
+        for name in ("clean", "show", "num", "vec", "deg", "config", "arm_text", "returned_none")
+    },
+    "audit:main": "the command line (argv)",
+    "audit:audit_notebook": "takes any notebook object (nb: Any)",
+    "audit:mark_tampered": "takes any notebook object (nb: Any), changed in place",
+    "audit:AuditAnswers": "an nbconvert preprocessor (**kw traits)",
+    "audit:AuditAnswers.preprocess": "nbconvert's preprocessor protocol",
+    "audit:ClearWidgetState": "an nbconvert preprocessor (**kw traits)",
+    "audit:ClearWidgetState.preprocess": "nbconvert's preprocessor protocol",
+    "widgets._base:Explorer.set_values": "takes **values: the explorer's own controls",
+    "widgets._base:Explorer.batch": "a context manager, no argument",
+    "widgets._base:Explorer.on_pointer": "the pointer protocol behind press (walked)",
+    "widgets._base:Explorer.drag": "a sequence of points; the pointer protocol (press walked)",
+    "widgets._base:Explorer.animate": "takes *artists",
+    "widgets._base:Explorer.layer": "takes *artists",
+    "widgets._base:Explorer.forget": "takes *artists",
+    "widgets._base:Explorer.draw": "takes no argument",
+    "widgets._base:Explorer.lay_out": "takes no argument",
+    "widgets._base:Explorer.png": "takes no argument",
+    "widgets._base:Explorer.encoded": "takes no argument",
+    "widgets._base:Explorer.render": "takes no argument",
+    "widgets._base:Explorer.update": "takes no argument",
     "audit:main": "the command line (argv)",
     "audit:audit_notebook": "takes any notebook object (nb: Any)",
     "audit:mark_tampered": "takes any notebook object (nb: Any), changed in place",
@@ -827,6 +861,30 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
     ("potential:PotentialField.grid", "budget_mib"): (("inf",), "math.inf: no guard"),
     ("audit:audit_source", "source"): (("empty",), "an empty cell"),
     ("widgets.roadmap:roadmap_explorer", "radius_deg"): (("float",), "a radius of 2.5 deg"),
+    ("plotting.cspace:draw_wavefront", "cmap"): (("None",), "matplotlib's default colour map"),
+    ("plotting.field:draw_field", "cmap"): (("None",), "matplotlib's default colour map"),
+    ("plotting.cspace:wavefront_layers", "labels"): (("wrong shape",), "a grid of any 2-D shape"),
+    ("plotting.field:clip_potential", "potential"): (
+        ("inf", "wrong shape"),
+        "inf on obstacle cells is what is clipped; any shape",
+    ),
+    ("plotting.field:draw_field", "potential"): (("inf",), "inf on obstacle cells, clipped"),
+    **{
+        ("plotting.paths:draw_length_bars", arg): (("empty",), "no text")
+        for arg in ("xlabel", "ylabel", "missing")
+    },
+    **{
+        (where, "color"): (("None",), "matplotlib's next colour of the cycle")
+        for where in (
+            "plotting.paths:draw_path",
+            "plotting.paths:draw_path_workspace",
+            "plotting.workspace:draw_arm",
+        )
+    },
+    ("plotting.workspace:draw_arm", "linestyle"): (
+        ("None", "empty"),
+        "matplotlib's: None the default line style, an empty string no line",
+    ),
 }
 
 # -- what does not hold today (the owners of these modules fix them; the table must shrink) ---
@@ -867,78 +925,6 @@ KNOWN_FAILURES: dict[tuple[str, str], str] = {
     ("cspace:CSpace.q_of", "j"): "empty: ValueError not naming it",
     ("cspace:collides", "arm"): "None, str, number, nan: AttributeError",
     ("cspace:collides", "workspace"): "None, str, number, nan: AttributeError",
-    ("plotting.cspace:draw_basin_map", "legend"): "str, None, int, nan: accepted",
-    ("plotting.cspace:draw_cspace", "legend"): "str, None, int, nan: accepted",
-    ("plotting.cspace:draw_occupied", "color"): "None, int, bool, nan, empty: accepted",
-    ("plotting.cspace:draw_wavefront", "cmap"): (
-        "None: accepted; int, bool, nan, empty: ValueError not naming it"
-    ),
-    ("plotting.cspace:draw_wavefront", "colorbar"): "str, None, int, nan: accepted",
-    ("plotting.cspace:draw_wavefront", "labels"): "nan: accepted; inf: OverflowError",
-    ("plotting.cspace:draw_wavefront", "legend"): "str, None, int, nan: accepted",
-    ("plotting.cspace:mark_configs", "goal"): "str: ValueError not naming it",
-    ("plotting.cspace:mark_configs", "size"): (
-        "nan, inf, str, bool: accepted; None, wrong shape, empty: TypeError not naming it"
-    ),
-    ("plotting.cspace:mark_configs", "start"): "str: ValueError not naming it",
-    ("plotting.cspace:wavefront_layers", "labels"): (
-        "None: TypeError not naming it; str: UFuncTypeError not naming it"
-        "; bool, nan, inf, wrong shape, empty: accepted"
-    ),
-    ("plotting.field:clip_potential", "clip"): (
-        "str, bool: accepted; wrong shape, empty: TypeError not naming it"
-    ),
-    ("plotting.field:clip_potential", "percentile"): (
-        "nan, inf, None, str, bool, wrong shape, empty: accepted"
-    ),
-    ("plotting.field:clip_potential", "potential"): (
-        "None, bool, nan, inf, wrong shape, empty: accepted; str: ValueError not naming it"
-    ),
-    ("plotting.field:draw_field", "clip"): (
-        "str, bool: accepted; wrong shape, empty: TypeError not naming it"
-    ),
-    ("plotting.field:draw_field", "cmap"): "None: accepted",
-    ("plotting.field:draw_field", "colorbar"): "str, None, int, nan: accepted",
-    ("plotting.field:draw_field", "filled"): "str, None, int, nan: accepted",
-    ("plotting.field:draw_field", "potential"): "str: ValueError not naming it; nan, inf: accepted",
-    ("plotting.paths:animate_path", "dpi"): (
-        "nan, inf: ValueError not naming it; None: accepted"
-        "; str, wrong shape, empty: TypeError not naming it; bool: RuntimeError"
-    ),
-    ("plotting.paths:animate_path", "figsize"): (
-        "None: accepted; bool: TypeError not naming it; nan, inf: ValueError not naming it"
-    ),
-    ("plotting.paths:animate_path", "interval"): (
-        "None, str, bool, float: accepted; nan: ValueError not naming it"
-        "; empty: TypeError not naming it"
-    ),
-    ("plotting.paths:animate_path", "max_frames"): (
-        "None, str, empty: TypeError not naming it; bool, float, nan: accepted"
-    ),
-    ("plotting.paths:animate_path", "path"): "str, nan, inf: ValueError not naming it",
-    ("plotting.paths:draw_length_bars", "missing"): "None, int, bool, nan, empty: accepted",
-    ("plotting.paths:draw_length_bars", "width"): (
-        "nan, inf, bool: accepted; None, str, wrong shape, empty: TypeError not naming it"
-    ),
-    ("plotting.paths:draw_length_bars", "xlabel"): "None, int, bool, nan, empty: accepted",
-    ("plotting.paths:draw_length_bars", "ylabel"): "None, int, bool, nan, empty: accepted",
-    ("plotting.paths:draw_path", "color"): "None: accepted",
-    ("plotting.paths:draw_path", "label"): "int, bool, nan, empty: accepted",
-    ("plotting.paths:draw_path", "markers"): "str, None, int, nan: accepted",
-    ("plotting.paths:draw_path", "path"): (
-        "str: ValueError not naming it; nan, inf, empty: accepted"
-    ),
-    ("plotting.paths:draw_path_workspace", "color"): "None: accepted",
-    ("plotting.paths:draw_path_workspace", "label"): "int, bool, nan, empty: accepted",
-    ("plotting.paths:draw_path_workspace", "path"): (
-        "str, nan, inf: ValueError not naming it; empty: accepted"
-    ),
-    ("plotting.paths:draw_path_workspace", "poses"): (
-        "None, str, empty: TypeError not naming it; bool, float, nan: accepted"
-    ),
-    ("plotting.paths:path_deg_for_plot", "path"): (
-        "str: ValueError not naming it; nan, inf, empty: accepted"
-    ),
     ("plotting.three_link:draw_arm3", "arm"): "None, str, number, nan: AttributeError",
     ("plotting.three_link:draw_arm3", "q"): "str: ValueError not naming it",
     ("plotting.three_link:draw_cspace3_slice", "cspace"): "None, str, number, nan: AttributeError",
@@ -965,16 +951,6 @@ KNOWN_FAILURES: dict[tuple[str, str], str] = {
         "str: ValueError not naming it; nan, inf, wrong shape: accepted"
         "; empty: TypeError not naming it"
     ),
-    ("plotting.workspace:arm_xy", "q"): "str, nan, inf: ValueError not naming it",
-    ("plotting.workspace:draw_arm", "color"): "None: accepted",
-    ("plotting.workspace:draw_arm", "fade"): "str, None, int, nan: accepted",
-    ("plotting.workspace:draw_arm", "label"): "int, bool, nan, empty: accepted",
-    ("plotting.workspace:draw_arm", "linestyle"): "None, empty: accepted",
-    ("plotting.workspace:draw_arm", "min_alpha"): (
-        "nan, inf, None, str, bool, wrong shape, empty: accepted"
-    ),
-    ("plotting.workspace:draw_arm", "q"): "str, nan, inf: ValueError not naming it",
-    ("plotting.workspace:draw_workspace", "legend"): "str, None, int, nan: accepted",
     ("release:ReleaseStats", "hidden_tests"): "None, str, bool, float, nan, empty: accepted",
     ("release:ReleaseStats", "outputs"): "None, str, bool, float, nan, empty: accepted",
     ("release:ReleaseStats", "solutions"): "None, str, bool, float, nan, empty: accepted",

@@ -369,7 +369,7 @@ def test_mark_configs_on_a_surface_uses_the_height():
 
 
 def test_mark_configs_rejects_a_path():
-    with pytest.raises(ValueError, match="start must be one finite configuration"):
+    with pytest.raises(ValueError, match=r"start must be a finite configuration \(alpha, beta\)"):
         P.mark_configs(ax=_ax(), start=np.zeros((3, 2)))
 
 
@@ -465,3 +465,96 @@ def test_path_drawers_take_line_property_aliases(alias):
     (line, *_) = P.draw_path(path, ax=_ax(), **{alias: 3.5})
     (trace, *_) = P.draw_path_workspace(ARM, path, ax=_ax(), poses=0, **{alias: 3.5})
     assert line.get_linewidth() == trace.get_linewidth() == 3.5
+
+
+# -- issue 24: every drawer refuses bad arguments at its entry, naming them --------------------
+
+
+def test_a_path_with_nan_is_refused_naming_it_not_drawn_with_a_gap():
+    bad = np.array([[0.5, 0.5], [np.nan, 0.5], [0.7, 0.5]])
+    for draw in (
+        lambda: P.draw_path(bad, ax=_ax()),
+        lambda: P.path_deg_for_plot(bad),
+        lambda: P.draw_path_workspace(Arm(35, 35, base=(50, 10)), bad, ax=_ax()),
+    ):
+        with pytest.raises(ValueError, match=r"^path must be .*NaN"):
+            draw()
+    with pytest.raises(ValueError, match=r"^path must be .*M >= 1"):
+        P.draw_path(np.zeros((0, 2)), ax=_ax())
+
+
+def test_a_string_is_not_a_flag_of_a_drawer(cspace):
+    # "no" is truthy: before, draw_arm(fade="no") faded and draw_cspace(legend="no") drew one
+    arm = Arm(35, 35, base=(50, 10))
+    calls = {
+        "fade": lambda: P.draw_arm(arm, [[0, 0], [1, 1]], ax=_ax(), fade="no"),
+        "legend": lambda: P.draw_cspace(cspace, ax=_ax(), legend="no"),
+        "markers": lambda: P.draw_path([[0, 0], [1, 1]], ax=_ax(), markers="no"),
+        "colorbar": lambda: P.draw_field(_bowl(cspace), cspace, ax=_ax(), colorbar="no"),
+        "filled": lambda: P.draw_field(_bowl(cspace), cspace, ax=_ax(), filled="no"),
+    }
+    for name, call in calls.items():
+        with pytest.raises(TypeError, match=rf"^{name} must be True or False, got str 'no'"):
+            call()
+
+
+def test_a_refused_drawing_leaves_no_figure_behind():
+    # draw_arm and draw_path made their figure before looking at q: a refusal left it open
+    plt.close("all")
+    arm = Arm(35, 35, base=(50, 10))
+    with pytest.raises(ValueError, match="^q must be"):
+        P.draw_arm(arm, [np.inf, 0.0])
+    with pytest.raises(TypeError, match="^label must be"):
+        P.draw_path([[0, 0], [1, 1]], label=3)
+    with pytest.raises(TypeError, match="^min_alpha must be"):
+        P.draw_arm(arm, [0.0, 0.0], min_alpha="0.2")
+    assert plt.get_fignums() == []
+
+
+def test_animate_path_checks_its_frames_and_figure():
+    arm, ws = Arm(35, 35, base=(50, 10)), Workspace(obstacles=[Circle((40, 60), 8)])
+    path = [[0.5, 0.5], [0.6, 0.5]]
+    for kw, error, name in [
+        ({"interval": True}, TypeError, "interval"),  # was a 1 ms interval
+        ({"interval": 12.5}, TypeError, "interval"),
+        ({"max_frames": 2.5}, TypeError, "max_frames"),
+        ({"max_frames": True}, TypeError, "max_frames"),  # was one frame
+        ({"figsize": (5.0, np.nan)}, ValueError, "figsize"),
+        ({"figsize": (5.0, 0.0)}, ValueError, "figsize"),
+        ({"dpi": -72}, ValueError, "dpi"),
+    ]:
+        with pytest.raises(error, match=rf"^{name} must be"):
+            P.animate_path(arm, ws, path, **kw)
+    assert plt.get_fignums() == []
+
+
+def test_clip_potential_takes_inf_on_obstacles_but_refuses_nan():
+    z, top = P.clip_potential([0.0, 1.0, np.inf], clip=0.5)
+    assert z.tolist() == [0.0, 0.5, 0.5] and top == 0.5
+    with pytest.raises(ValueError, match="^potential must be .*NaN"):
+        P.clip_potential([0.0, np.nan, 1.0])  # was clipped to the ceiling, unseen
+    with pytest.raises(ValueError, match="^percentile must be a finite number in"):
+        P.clip_potential([0.0, 1.0], percentile=150)  # numpy's own error before
+    with pytest.raises(TypeError, match="^clip must be"):
+        P.clip_potential([0.0, 1.0], clip=True)  # was a ceiling of 1.0
+
+
+def test_colours_and_colour_maps_are_checked_naming_the_argument(cspace):
+    with pytest.raises(TypeError, match="^color must be a matplotlib colour"):
+        P.draw_occupied(cspace, ax=_ax(), color=None)  # was a colour map of None
+    with pytest.raises(ValueError, match="^color must be a matplotlib colour"):
+        P.draw_occupied(cspace, ax=_ax(), color="")
+    labels = np.full(cspace.occupied.shape, 2)
+    with pytest.raises(ValueError, match="^cmap must be the name of a matplotlib colour map"):
+        P.draw_wavefront(labels, cspace, ax=_ax(), cmap="no such map")
+    with pytest.raises(ValueError, match="^labels must be .*integer wave labels"):
+        P.draw_wavefront(labels + 0.5, cspace, ax=_ax())
+
+
+def test_mark_configs_checks_every_point_and_the_size_before_drawing():
+    ax = _ax()
+    with pytest.raises(ValueError, match="^q1 must be a finite configuration"):
+        P.mark_configs(ax=ax, others={"q1": [np.nan, 0.0]})
+    with pytest.raises(ValueError, match="^size must be a finite number > 0"):
+        P.mark_configs(ax=ax, start=[0.0, 0.0], size=np.inf)
+    assert len(ax.lines) == 0  # nothing drawn by a refused call

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from typing import Any
 
+import matplotlib
 import matplotlib.pyplot as plt
 from matplotlib import colors, patches, transforms
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.legend import Legend
 
-from .._validate import instance
+from .._validate import flag, instance
 from ..cspace import CSpace
 
 FREE_COLOR = "#440154"
@@ -49,6 +50,82 @@ def _need(name: str, value: Any, kind: type | tuple[type, ...]) -> Any:
     TypeError: cspace must be a CSpace, got NoneType None
     """
     return instance(name, value, kind)
+
+
+def _colour(name: str, value: Any, *, none: bool = False) -> Any:
+    """``value`` when matplotlib takes it as a colour (``None`` too when ``none``).
+
+    A string or a tuple that is not a colour is a ``ValueError``; anything else (a number, a
+    bool, ``None``) a ``TypeError``; both name the argument.
+
+    >>> _colour("color", "0.6")
+    '0.6'
+    >>> _colour("color", 1)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    TypeError: color must be a matplotlib colour (a name, "0.6", ...), got int 1
+    """
+    if value is None and none:
+        return value
+    if colors.is_color_like(value) and not isinstance(value, (bool, int, float)):
+        return value
+    rule = 'a matplotlib colour (a name, "0.6", "#rrggbb" or an RGB(A) tuple)'
+    if isinstance(value, (str, tuple, list)):
+        raise ValueError(f"{name} must be {rule}, got {value!r:.60}")
+    raise TypeError(f"{name} must be {rule}, got {type(value).__name__} {value!r:.60}")
+
+
+def _label(name: str, value: Any, *, none: bool = True) -> Any:
+    """``value`` when it is a non-empty string (or ``None``, no label, when ``none``).
+
+    >>> _label("label", "path")
+    'path'
+    >>> _label("label", "")
+    Traceback (most recent call last):
+    ...
+    ValueError: label must be a non-empty string or None, got ''
+    """
+    if value is None and none:
+        return value
+    rule = "a non-empty string" + (" or None" if none else "")
+    instance(name, value, str, rule)
+    if not value:
+        raise ValueError(f"{name} must be {rule}, got ''")
+    return value
+
+
+def _text(name: str, value: Any) -> str:
+    """``value`` when it is a string (``""`` too: no text), else a ``TypeError`` naming it.
+
+    >>> _text("xlabel", 3)
+    Traceback (most recent call last):
+    ...
+    TypeError: xlabel must be a string, got int 3
+    """
+    return instance(name, value, str, "a string")
+
+
+def _cmap(name: str, value: Any) -> Any:
+    """``value`` when it is a registered colour map's name, a Colormap, or None (the default).
+
+    >>> _cmap("cmap", "no such map")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: cmap must be the name of a matplotlib colour map ("viridis", ...), got 'no such map'
+    """
+    if value is None or isinstance(value, colors.Colormap):
+        return value
+    rule = 'the name of a matplotlib colour map ("viridis", ...)'
+    instance(name, value, str, rule + " or a Colormap")
+    if value not in matplotlib.colormaps:
+        raise ValueError(f"{name} must be {rule}, got {value!r:.60}")
+    return value
+
+
+def _flags(**values: Any) -> None:
+    """Each keyword's value must be a flag (True or False); the error names the keyword."""
+    for name, value in values.items():
+        flag(name, value)
 
 
 def _new_axes(

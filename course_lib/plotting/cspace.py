@@ -11,6 +11,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from numpy.typing import ArrayLike, NDArray
 
+from .._validate import configuration, finite_array, function, number
 from ..cspace import CSpace
 from ._style import (
     BASIN_COLORS,
@@ -21,6 +22,9 @@ from ._style import (
     START_COLOR,
     WAVE_OBSTACLE_COLOR,
     WAVE_UNREACHED_COLOR,
+    _cmap,
+    _colour,
+    _flags,
     _legend_below,
     _need,
     _new_axes,
@@ -72,6 +76,7 @@ def draw_cspace(
     >>> plt.close(fig)
     """
     _need("cspace", cspace, CSpace)
+    _flags(legend=legend)
     ax = _new_axes(ax)
     kw = {"interpolation": "nearest"}
     kw.update(style)
@@ -123,6 +128,7 @@ def draw_basin_map(
     [[0, 1, 1], [1, 0, 1], [1, 1, 0]]
     """
     _need("cspace", cspace, CSpace)
+    _flags(legend=legend)
     names = list(BASIN_COLORS)
     out = np.asarray(outcomes)
     if out.shape != cspace.occupied.shape:
@@ -150,6 +156,17 @@ def draw_basin_map(
     return drawn
 
 
+def _wave_labels(labels: ArrayLike) -> NDArray:
+    """``labels`` as an array (its own dtype), once it is a non-empty 2-D grid of integers."""
+    rule = "a non-empty 2-D grid of integer wave labels"
+    values = finite_array("labels", labels, rule)
+    if values.ndim != 2 or values.size == 0:
+        raise ValueError(f"labels must be {rule}, got shape {values.shape}")
+    if not np.array_equal(values, np.round(values)):
+        raise ValueError(f"labels must be {rule}; it holds a fraction")
+    return np.asarray(labels)
+
+
 def wavefront_layers(labels: ArrayLike) -> tuple[NDArray, np.ma.MaskedArray]:
     """The two image layers of :func:`draw_wavefront`, transposed for ``imshow``.
 
@@ -163,7 +180,7 @@ def wavefront_layers(labels: ArrayLike) -> tuple[NDArray, np.ma.MaskedArray]:
     >>> bg.tolist(), waves.filled(-1).tolist()
     ([[0, 0], [1, 0]], [[2, -1], [-1, 3]])
     """
-    g = np.asarray(labels)
+    g = _wave_labels(labels)
     background = (g == 1).astype(np.uint8).T
     waves = np.ma.masked_less(g, 2).T
     return background, waves
@@ -217,7 +234,9 @@ def draw_wavefront(
     >>> plt.close(fig)
     """
     _need("cspace", cspace, CSpace)
-    g = np.asarray(labels)
+    g = _wave_labels(labels)
+    _flags(colorbar=colorbar, legend=legend)
+    _cmap("cmap", cmap)
     if g.shape != cspace.occupied.shape:
         raise ValueError(
             f"labels has shape {g.shape} but the C-space grid is {cspace.occupied.shape}"
@@ -292,6 +311,7 @@ def draw_occupied(
     >>> plt.close(fig)
     """
     _need("cspace", cspace, CSpace)
+    _colour("color", color)
     new = ax is None
     ax = _new_axes(ax)
     occ = cspace.occupied.T
@@ -313,9 +333,7 @@ def draw_occupied(
 
 def _deg(q: ArrayLike, name: str) -> NDArray[np.float64]:
     """One configuration (radians) as a point of a C-space plot: degrees in [0, 360)."""
-    a = np.asarray(q, dtype=float)
-    if a.shape != (2,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be one finite configuration (alpha, beta), got {q!r}")
+    a = configuration(name, q)
     d = np.mod(np.degrees(a), 360.0)
     return np.where(np.isclose(d, 360.0), 0.0, d)
 
@@ -363,6 +381,12 @@ def mark_configs(
     ([[0.0, 90.0]], [[270.0, 0.0]], 'goal')
     >>> plt.close(fig)
     """
+    size = number("size", size, low=0.0, strict=True)
+    if height is not None:
+        function("height", height)
+    for name, q in [("start", start), ("goal", goal), *(others or {}).items()]:
+        if q is not None:
+            _deg(q, name)
     ax = _new_axes(ax)
     marks: list[tuple[str, ArrayLike, dict]] = []
     if start is not None:

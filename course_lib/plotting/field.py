@@ -11,10 +11,36 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from numpy.typing import ArrayLike, NDArray
 
+from .._validate import finite_array, number
 from ..cspace import CSpace
-from ._style import ALPHA_LABEL, BETA_LABEL, _need, _new_axes, _style_cspace_axes
+from ._style import (
+    ALPHA_LABEL,
+    BETA_LABEL,
+    _cmap,
+    _flags,
+    _need,
+    _new_axes,
+    _style_cspace_axes,
+)
 
 __all__ = ["clip_potential", "draw_field"]
+
+
+def _potential(potential: ArrayLike) -> NDArray[np.float64]:
+    """``potential`` as a float array: numbers, ``+inf`` allowed (obstacle cells), no NaN."""
+    rule = "potential values: finite numbers, or +inf on obstacle cells"
+    try:
+        raw = np.asarray(potential)
+    except (TypeError, ValueError):  # ragged nesting: finite_array says so, naming it
+        raw = None
+    if raw is not None and raw.dtype.kind == "f":
+        finite_array("potential", np.where(raw == np.inf, 0.0, raw), rule)
+    else:
+        finite_array("potential", potential, rule)
+    z = np.asarray(potential, dtype=float)
+    if z.size == 0:
+        raise ValueError(f"potential must be {rule}, not empty (shape {z.shape})")
+    return z
 
 
 def clip_potential(
@@ -47,14 +73,14 @@ def clip_potential(
     >>> z.tolist(), top
     ([0.0, 1.0, 2.0, 5.0, 5.0], 5.0)
     """
-    z = np.asarray(potential, dtype=float)
+    z = _potential(potential)
+    clip = None if clip is None else number("clip", clip)
+    percentile = number("percentile", percentile, low=0.0, high=100.0)
     finite = np.isfinite(z)
     if clip is None:
         ceiling = float(np.percentile(z[finite], percentile)) if finite.any() else 1.0
     else:
         ceiling = float(clip)
-    if not np.isfinite(ceiling):
-        raise ValueError(f"clip must be finite, got {clip!r}")
     lo = float(z[finite].min()) if finite.any() else 0.0
     if ceiling <= lo:
         ceiling = lo + 1.0
@@ -130,7 +156,9 @@ def draw_field(
     if kind not in ("contour", "surface"):
         raise ValueError(f'kind must be "contour" or "surface", got {kind!r}')
     _need("cspace", cspace, CSpace)
-    z = np.asarray(potential, dtype=float)
+    z = _potential(potential)
+    _flags(colorbar=colorbar, filled=filled)
+    _cmap("cmap", cmap)
     if z.shape != cspace.occupied.shape:
         raise ValueError(
             f"potential has shape {z.shape} but the C-space grid is {cspace.occupied.shape}"

@@ -12,6 +12,8 @@ from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
 from numpy.typing import ArrayLike, NDArray
 
+from .._validate import integer, number, pair
+from .._validate import path as valid_path
 from ..geometry import Workspace
 from ..kinematics import Arm
 from ._style import (
@@ -21,9 +23,13 @@ from ._style import (
     GOAL_COLOR,
     PATH_COLOR,
     START_COLOR,
+    _colour,
+    _flags,
+    _label,
     _need,
     _new_axes,
     _style_workspace_axes,
+    _text,
 )
 from .workspace import arm_xy, draw_arm, draw_workspace
 
@@ -59,9 +65,7 @@ def path_deg_for_plot(path: ArrayLike) -> NDArray[np.float64]:
     >>> p.round(6).tolist()
     [[350.0, 10.0], [358.0, 10.0], [nan, nan], [2.0, 10.0], [6.0, 10.0]]
     """
-    p = np.asarray(path, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 2:
-        raise ValueError(f"path must have shape (M, 2), got {p.shape}")
+    p = valid_path("path", path)
     d = np.mod(np.degrees(p), 360.0)
     d[np.isclose(d, 360.0)] = 0.0
     if len(d) < 2:
@@ -109,9 +113,12 @@ def draw_path(
     (True, 'alpha (deg)')
     >>> plt.close(fig)
     """
+    d = path_deg_for_plot(path)
+    _colour("color", color, none=True)
+    _label("label", label)
+    _flags(markers=markers)
     new = ax is None
     ax = _new_axes(ax)
-    d = path_deg_for_plot(path)
     kw = {"linewidth": 2.0, **cbook.normalize_kwargs(style, Line2D)}  # lw= as well as linewidth=
     (line,) = ax.plot(d[:, 0], d[:, 1], color=color, label=label, zorder=4, **kw)
     drawn: list[Artist] = [line]
@@ -186,11 +193,12 @@ def draw_path_workspace(
     >>> plt.close(fig)
     """
     _need("arm", arm, Arm)
+    p = valid_path("path", path)
+    poses = integer("poses", poses, low=0)
+    _colour("color", color, none=True)
+    _label("label", label)
     new = ax is None
     ax = _new_axes(ax)
-    p = np.asarray(path, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 2:
-        raise ValueError(f"path must have shape (M, 2), got {p.shape}")
     _, tips = arm.forward(p[:, 0], p[:, 1])
     kw = {"linewidth": 2.0, **cbook.normalize_kwargs(style, Line2D)}  # lw= as well as linewidth=
     (trace,) = ax.plot(tips[:, 0], tips[:, 1], color=color, label=label, zorder=4, **kw)
@@ -253,11 +261,14 @@ def animate_path(
     """
     _need("arm", arm, Arm)
     _need("workspace", workspace, Workspace)
-    p = np.asarray(path, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 2 or len(p) == 0:
-        raise ValueError(f"path must have shape (M, 2) with M >= 1, got {p.shape}")
-    if max_frames < 1:
-        raise ValueError(f"max_frames must be >= 1, got {max_frames!r}")
+    p = valid_path("path", path)
+    interval = integer("interval", interval, low=1)
+    max_frames = integer("max_frames", max_frames, low=1)
+    size = "a pair of positive finite numbers (width, height) in inches"
+    figsize = pair("figsize", figsize, size)
+    if min(figsize) <= 0:
+        raise ValueError(f"figsize must be {size}, got {figsize!r}")
+    dpi = number("dpi", dpi, low=0.0, strict=True)
     idx = _pose_indices(len(p), max_frames)
     xy = arm_xy(arm, p[idx])
     _, tips = arm.forward(p[:, 0], p[:, 1])
@@ -322,6 +333,10 @@ def draw_length_bars(
     ([110, 95, 240], 'not reached')
     >>> plt.close(fig)
     """
+    _text("ylabel", ylabel)
+    _text("xlabel", xlabel)
+    _text("missing", missing)
+    width = number("width", width, low=0.0, strict=True)
     if not isinstance(lengths, Mapping) or not lengths:
         raise TypeError(f"lengths must be a non-empty mapping of set-ups, got {lengths!r:.60}")
     setups = list(lengths)

@@ -8,6 +8,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from numpy.typing import ArrayLike, NDArray
 
+from .._validate import configurations, number, pair
 from ..geometry import Circle, Obstacle, Rectangle, Workspace
 from ..kinematics import Arm
 from ._style import (
@@ -15,6 +16,9 @@ from ._style import (
     GOAL_COLOR,
     OCCUPIED_COLOR,
     START_COLOR,
+    _colour,
+    _flags,
+    _label,
     _need,
     _new_axes,
     _style_workspace_axes,
@@ -123,6 +127,9 @@ def draw_workspace(
     _need("workspace", workspace, Workspace)
     if arm is not None:
         _need("arm", arm, Arm)
+    start = None if start is None else pair("start", start)
+    goal = None if goal is None else pair("goal", goal)
+    _flags(legend=legend)
     ax = _new_axes(ax)
     xmin, xmax, ymin, ymax = workspace.bounds
     walls = patches.Rectangle(
@@ -142,11 +149,11 @@ def draw_workspace(
         (base,) = ax.plot(*arm.base, "s", color="k", markersize=8, label="base", zorder=4)
         drawn.append(base)
     if start is not None:
-        sx, sy = np.asarray(start, dtype=float)
+        sx, sy = start
         (s,) = ax.plot(sx, sy, "o", color=START_COLOR, markersize=8, label="start", zorder=5)
         drawn.append(s)
     if goal is not None:
-        gx, gy = np.asarray(goal, dtype=float)
+        gx, gy = goal
         (g,) = ax.plot(gx, gy, "*", color=GOAL_COLOR, markersize=13, label="goal", zorder=5)
         drawn.append(g)
     mx = 0.05 * (xmax - xmin)
@@ -188,8 +195,8 @@ def arm_xy(arm: Arm, q: ArrayLike) -> NDArray[np.float64]:
     [[50.0, 10.0], [50.0, 45.0], [50.0, 80.0]]
     """
     _need("arm", arm, Arm)
-    q = np.asarray(q, dtype=float)
-    if q.shape[-1:] != (2,) or q.ndim not in (1, 2):
+    q = configurations("q", q)
+    if q.ndim not in (1, 2):
         raise ValueError(f"q must have shape (2,) or (M, 2), got {q.shape}")
     elbow, tip = arm.forward(q[..., 0], q[..., 1])
     base = np.broadcast_to(np.asarray(arm.base, dtype=float), elbow.shape)
@@ -248,9 +255,13 @@ def draw_arm(
     3
     >>> plt.close(fig)
     """
+    xy = arm_xy(arm, q)
+    _flags(fade=fade)
+    _colour("color", color, none=True)
+    _label("label", label)
+    min_alpha = number("min_alpha", min_alpha, low=0.0, high=1.0)
     new = ax is None
     ax = _new_axes(ax)
-    xy = arm_xy(arm, q)
     poses = xy[None] if xy.ndim == 2 else xy
     m = len(poses)
     if fade and m > 1:
