@@ -27,6 +27,15 @@ answer (an unreachable target, a start in collision, a zero link length, a goal 
 never reaches, a value that is not a number) is reported in one sentence on the status
 line and the next good value recovers; nothing raises into the notebook.
 
+Everything the mouse does has a control that does the same, so the keyboard alone (Tab to a
+control, the arrow keys on a slider, Enter on a button) drives every explorer: the pose
+sliders for a click in the C-space, the obstacle sliders for a drag of an obstacle or its
+edge, the start and goal sliders and elbows for a click in either view, and the arm
+explorer's "move the tip to the target" button for a drag of the tip. Every control has a
+visible label. The status line says in words what the figure shows: the pose in degrees,
+the tip's position and whether the arm collides; for the planners the outcome, the path's
+length and the poses it joins. It holds no timings, so it is the same on every run.
+
 For tests and scripts: ``w.controls`` maps names to the control widgets (setting a
 ``value`` runs the update; ``w.set_values(...)`` sets several with one update; being a call
 from code, it raises a ``TypeError`` or ``ValueError`` naming the control for an unknown
