@@ -295,8 +295,10 @@ def set_cache_budget(mib: float | None) -> float:
     >>> old = set_cache_budget(256)
     >>> cache_budget()
     256.0
-    >>> set_cache_budget(old)
+    >>> set_cache_budget(math.inf)  # no bound, as set_memory_budget(math.inf) is no guard
     256.0
+    >>> set_cache_budget(old)
+    inf
     """
     global _cache_budget_mib
     previous = _cache_budget_mib

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from . import scenarios
+from ._validate import function, integer
 from .arm3 import ARM3, GOAL3, START3, build_cspace3
 from .cspace import build_cspace
 from .paths import collision_test, dense_first_collision, joint_length, shortcut, tip_travel
@@ -103,11 +104,36 @@ GRID_PLANNERS: dict[str, Callable[[scenarios.Scenario], PlanResult]] = {
 def best_time(fn: Callable[[], object], repeat: int = 3) -> float:
     """The shortest of ``repeat`` wall times of ``fn()``, seconds.
 
+    Parameters
+    ----------
+    fn : callable
+        Called with no argument, ``repeat`` times; what it returns is dropped.
+    repeat : int
+        How many times to time it, at least 1.
+
+    Returns
+    -------
+    float
+        The shortest wall time, seconds.
+
+    Raises
+    ------
+    TypeError
+        For an ``fn`` that cannot be called, a ``repeat`` that is not an int (a bool is not).
+    ValueError
+        For ``repeat < 1``.
+
     Examples
     --------
     >>> best_time(lambda: sum(range(10))) >= 0
     True
+    >>> best_time(lambda: None, repeat=True)
+    Traceback (most recent call last):
+    ...
+    TypeError: repeat must be an integer >= 1, got bool True
     """
+    function("fn", fn, "a function of no argument")
+    repeat = integer("repeat", repeat, low=1)
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()

@@ -211,7 +211,12 @@ class CSpace:
                 raise TypeError(
                     f"{name} must be an integer cell index (or array of them), got {k!r}"
                 )
-        i, j = np.broadcast_arrays(np.asarray(i), np.asarray(j))
+        try:
+            i, j = np.broadcast_arrays(np.asarray(i), np.asarray(j))
+        except ValueError:
+            raise ValueError(
+                f"i and j must broadcast together, got shapes {np.shape(i)} and {np.shape(j)}"
+            ) from None
         return np.stack([self.alphas[i % self.n], self.betas[j % self.n]], axis=-1)
 
     def is_free(self, q: ArrayLike) -> NDArray[np.bool_]:
@@ -249,6 +254,8 @@ def collides(arm: Arm, workspace: Workspace, alpha: ArrayLike, beta: ArrayLike) 
     >>> collides(Arm(35, 35, base=(50, 10)), ws, np.pi / 2, [0.0, np.pi / 2]).tolist()
     [True, False]
     """
+    instance("arm", arm, Arm)
+    instance("workspace", workspace, Workspace)
     elbow, tip = arm.forward(alpha, beta)
     base = np.broadcast_to(np.asarray(arm.base), elbow.shape)
     return workspace.segment_collides(base, elbow) | workspace.segment_collides(elbow, tip)

@@ -91,6 +91,8 @@ from pathlib import Path
 import nbformat
 from nbformat import NotebookNode
 
+from ._validate import instance, integer
+
 __all__ = ["release_notebook", "ReleaseError", "ReleaseStats", "main", "CODE_STUB", "TEXT_STUB"]
 
 #: What replaces a solution region in a code cell (nbgrader's stub for Python).
@@ -111,11 +113,28 @@ class ReleaseError(ValueError):
 
 @dataclass
 class ReleaseStats:
-    """What :func:`release_notebook` changed in one notebook."""
+    """What :func:`release_notebook` changed in one notebook.
+
+    Each count is an ``int >= 0``; anything else is a ``TypeError`` or ``ValueError``
+    naming the field.
+
+    Examples
+    --------
+    >>> print(ReleaseStats(solutions=1, outputs=3))
+    1 solution replaced, 0 hidden-test regions removed, 3 outputs cleared
+    >>> ReleaseStats(outputs=None)
+    Traceback (most recent call last):
+    ...
+    TypeError: outputs must be an integer >= 0, got NoneType None
+    """
 
     solutions: int = 0
     hidden_tests: int = 0
     outputs: int = 0
+
+    def __post_init__(self) -> None:
+        for field in ("solutions", "hidden_tests", "outputs"):
+            setattr(self, field, integer(field, getattr(self, field), low=0))
 
     def __str__(self) -> str:
         def n(k: int, what: str) -> str:
@@ -303,6 +322,10 @@ def release_notebook(nb: NotebookNode, *, name: str = "notebook") -> NotebookNod
     ...     print(exc)  # doctest: +ELLIPSIS
     demo.ipynb, cell 1 (code, starting 'x = 1'): 'BEGIN SOLUTION' is never closed by ...
     """
+    instance("nb", nb, NotebookNode, "a notebook (nbformat.read(..., as_version=4))")
+    instance("name", name, str, "a non-empty string")
+    if not name:
+        raise ValueError("name must be a non-empty string, got ''")
     return _release(nb, name)[0]
 
 

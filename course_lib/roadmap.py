@@ -23,6 +23,7 @@ not fit is refused through the memory budget (:func:`course_lib.set_memory_budge
 
 from __future__ import annotations
 
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,13 +32,14 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from scipy.spatial import cKDTree
 
-from ._validate import check_memory, finite_array, integer, number, readonly
-from .paths import CollisionTest, segments_clear
+from ._budget import check_memory
+from ._constants import TWO_PI
+from ._validate import finite_array, function, integer, number, readonly
+from .paths import CollisionTest, _hits, segments_clear
 from .result import PlanResult
 
 __all__ = ["Roadmap", "build_roadmap"]
 
-TWO_PI = 2.0 * np.pi
 
 # at most this many random draws per requested node, so a nearly full C-space still ends
 _DRAWS_PER_NODE = 200
@@ -51,6 +53,10 @@ _PAIR_BYTES_PER_JOINT = 24
 # and, whatever the size, the dense check's blocks of configurations and the collision test
 # on one block (11 MiB measured for the two- and the three-link test)
 _BLOCK_BYTES = 16 * 2**20
+
+# True while build_roadmap makes its Roadmap: its nodes were drawn through the test itself,
+# so the width probe of Roadmap.__post_init__ (one more test call) is skipped
+_WIDTH_KNOWN: ContextVar[bool] = ContextVar("_WIDTH_KNOWN", default=False)
 
 
 def _wrapped_distance(a: NDArray, b: NDArray) -> NDArray:
@@ -104,10 +110,11 @@ class Roadmap:
         if nodes.ndim != 2 or not 1 <= nodes.shape[1] <= 6:
             raise ValueError(f"nodes must have shape (N, d), 1 <= d <= 6, got {nodes.shape}")
         edges = _edge_array(self.edges, len(nodes))
-        if not callable(self.test):
-            raise TypeError(
-                f"test must be a collision test (a function of q), got {self.test!r:.80}"
-            )
+        function("test", self.test, "a collision test (a function of q)")
+        # the test must take configurations as wide as the nodes (a two-link test refuses
+        # three columns): one probe, at the zero configuration, names the nodes if not
+        if not _WIDTH_KNOWN.get():
+            _hits(self.test, np.zeros((1, nodes.shape[1])), "nodes")
         for name, low in (("k", 1), ("draws", 0), ("edges_tested", 0)):
             object.__setattr__(self, name, integer(name, getattr(self, name), low=low))
         for name in ("samples", "seed"):
@@ -208,7 +215,7 @@ class Roadmap:
 
 def _edge_array(edges: object, n: int) -> NDArray[np.intp]:
     """``edges`` as an ``(E, 2)`` array of node indices in ``[0, n)``, or the error."""
-    rule = f"node index pairs, shape (E, 2), each index in [0, {n})"
+    rule = f"node index pairs, shape (E, 2), each index in [0, {n}) (one of the {n} nodes)"
     if edges is None or isinstance(edges, (str, bytes, dict, set)):
         raise TypeError(f"edges must be {rule}, got {type(edges).__name__}")
     try:
@@ -414,8 +421,21 @@ def build_roadmap(
         known, verdicts = known[order], verdicts[order]
     if len(pairs):
         edges = pairs[clear].astype(np.intp)
-    rm = Roadmap(
-        nodes, edges, test, k, radius, max_step_deg, draws, len(pairs), samples=samples, seed=seed
-    )
+    known_width = _WIDTH_KNOWN.set(True)
+    try:
+        rm = Roadmap(
+            nodes,
+            edges,
+            test,
+            k,
+            radius,
+            max_step_deg,
+            draws,
+            len(pairs),
+            samples=samples,
+            seed=seed,
+        )
+    finally:
+        _WIDTH_KNOWN.reset(known_width)
     object.__setattr__(rm, "_tested", (readonly(known), readonly(verdicts)))
     return rm

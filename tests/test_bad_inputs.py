@@ -526,26 +526,6 @@ SKIPPED: dict[str, str] = {
     "widgets._base:Explorer.encoded": "takes no argument",
     "widgets._base:Explorer.render": "takes no argument",
     "widgets._base:Explorer.update": "takes no argument",
-    "audit:main": "the command line (argv)",
-    "audit:audit_notebook": "takes any notebook object (nb: Any)",
-    "audit:mark_tampered": "takes any notebook object (nb: Any), changed in place",
-    "audit:AuditAnswers": "an nbconvert preprocessor (**kw traits)",
-    "audit:AuditAnswers.preprocess": "nbconvert's preprocessor protocol",
-    "audit:ClearWidgetState": "an nbconvert preprocessor (**kw traits)",
-    "audit:ClearWidgetState.preprocess": "nbconvert's preprocessor protocol",
-    "widgets._base:Explorer.set_values": "takes **values: the explorer's own controls",
-    "widgets._base:Explorer.batch": "a context manager, no argument",
-    "widgets._base:Explorer.on_pointer": "the pointer protocol behind press (walked)",
-    "widgets._base:Explorer.drag": "a sequence of points; the pointer protocol (press walked)",
-    "widgets._base:Explorer.animate": "takes *artists",
-    "widgets._base:Explorer.layer": "takes *artists",
-    "widgets._base:Explorer.forget": "takes *artists",
-    "widgets._base:Explorer.draw": "takes no argument",
-    "widgets._base:Explorer.lay_out": "takes no argument",
-    "widgets._base:Explorer.png": "takes no argument",
-    "widgets._base:Explorer.encoded": "takes no argument",
-    "widgets._base:Explorer.render": "takes no argument",
-    "widgets._base:Explorer.update": "takes no argument",
 }
 # The exercise checks take a student's function and by design never raise outside a grader
 # (README, *For instructors*): a bad answer is a verdict, not an error. They are not walked;
@@ -861,6 +841,7 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
     ("potential:PotentialField.grid", "budget_mib"): (("inf",), "math.inf: no guard"),
     ("audit:audit_source", "source"): (("empty",), "an empty cell"),
     ("widgets.roadmap:roadmap_explorer", "radius_deg"): (("float",), "a radius of 2.5 deg"),
+    ("_budget:set_cache_budget", "mib"): (("inf",), "math.inf: the caches unbounded"),
     ("plotting.cspace:draw_wavefront", "cmap"): (("None",), "matplotlib's default colour map"),
     ("plotting.field:draw_field", "cmap"): (("None",), "matplotlib's default colour map"),
     ("plotting.cspace:wavefront_layers", "labels"): (("wrong shape",), "a grid of any 2-D shape"),
@@ -894,13 +875,8 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
 # test_the_bad_input_walk until it is removed.
 
 KNOWN_FAILURES: dict[tuple[str, str], str] = {
-    ("_budget:set_cache_budget", "mib"): "inf: accepted",
     ("audit:Finding", "line"): "None, str, bool, float, nan, empty: accepted",
     ("audit:Finding", "what"): "None, int, bool, nan, empty: accepted",
-    ("beyond:best_time", "fn"): "None, str, number: TypeError not naming it",
-    ("beyond:best_time", "repeat"): (
-        "None, str, float, nan, empty: TypeError not naming it; bool: accepted"
-    ),
     ("checks.common:line", "direction"): (
         "None, bool, wrong shape, empty: TypeError not naming it"
         "; str: ValueError not naming it; nan, inf: accepted"
@@ -922,9 +898,6 @@ KNOWN_FAILURES: dict[tuple[str, str], str] = {
     ("checks.harness:CheckResult", "output"): "None, int, bool, nan, empty: accepted",
     ("checks.harness:as_number", "fname"): "None, int, bool, nan, empty: accepted",
     ("checks.harness:as_number", "where"): "None, int, bool, nan, empty: accepted",
-    ("cspace:CSpace.q_of", "j"): "empty: ValueError not naming it",
-    ("cspace:collides", "arm"): "None, str, number, nan: AttributeError",
-    ("cspace:collides", "workspace"): "None, str, number, nan: AttributeError",
     ("plotting.three_link:draw_arm3", "arm"): "None, str, number, nan: AttributeError",
     ("plotting.three_link:draw_arm3", "q"): "str: ValueError not naming it",
     ("plotting.three_link:draw_cspace3_slice", "cspace"): "None, str, number, nan: AttributeError",
@@ -951,12 +924,6 @@ KNOWN_FAILURES: dict[tuple[str, str], str] = {
         "str: ValueError not naming it; nan, inf, wrong shape: accepted"
         "; empty: TypeError not naming it"
     ),
-    ("release:ReleaseStats", "hidden_tests"): "None, str, bool, float, nan, empty: accepted",
-    ("release:ReleaseStats", "outputs"): "None, str, bool, float, nan, empty: accepted",
-    ("release:ReleaseStats", "solutions"): "None, str, bool, float, nan, empty: accepted",
-    ("release:release_notebook", "name"): "None, int, bool, nan, empty: accepted",
-    ("release:release_notebook", "nb"): "None, str, number, nan: AttributeError",
-    ("roadmap:Roadmap", "nodes"): "wrong shape: accepted; empty: ValueError not naming it",
     ("widgets._base:Explorer.click", "ax"): "None, str, number, nan: AttributeError",
     ("widgets._base:Explorer.click", "x"): (
         "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"

@@ -58,3 +58,17 @@ def test_format_table_aligns():
     assert lines[0].startswith("name") and len({len(line) for line in lines}) == 1
     assert lines[2].endswith("12.25")
     assert np.all([" " in line for line in lines])
+
+
+def test_best_time_checks_fn_and_repeat_naming_them():
+    import pytest
+
+    from course_lib.beyond import best_time
+
+    with pytest.raises(TypeError, match="^fn must be a function of no argument"):
+        best_time(None)  # was "'NoneType' object is not callable"
+    with pytest.raises(TypeError, match="^repeat must be an integer >= 1, got bool True"):
+        best_time(lambda: None, repeat=True)  # was one run
+    with pytest.raises(ValueError, match="^repeat must be an integer >= 1, got 0"):
+        best_time(lambda: None, repeat=0)  # was "min() arg is an empty sequence"
+    assert best_time(lambda: None, repeat=2) >= 0.0

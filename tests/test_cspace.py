@@ -433,3 +433,18 @@ def test_q_of_wants_integer_cells():
     cs = CSpace.from_occupancy(np.zeros((8, 8), dtype=bool))
     with pytest.raises(TypeError, match="i must be an integer"):
         cs.q_of(1.5, 2)
+
+
+def test_collides_names_a_wrong_arm_or_workspace():
+    ws = Workspace(obstacles=[Circle((40, 60), 8)])
+    arm = Arm(35, 35, base=(50, 10))
+    with pytest.raises(TypeError, match="^arm must be an Arm, got NoneType None"):
+        collides(None, ws, 0.5, 0.5)  # was an AttributeError from arm.forward
+    with pytest.raises(TypeError, match="^workspace must be a Workspace, got str"):
+        collides(arm, "ws", 0.5, 0.5)
+
+
+def test_q_of_names_i_and_j_when_they_do_not_broadcast():
+    cs = CSpace.from_occupancy(np.zeros((4, 4), dtype=bool))
+    with pytest.raises(ValueError, match=r"^i and j must broadcast together, got shapes \(2,\)"):
+        cs.q_of(np.array([1, 2]), np.zeros(0, dtype=int))  # was numpy's shape mismatch

@@ -317,6 +317,19 @@ def test_a_roadmap_made_by_hand_checks_its_fields_naming_them():
         ((nodes, [[0, 1]], free, 2, "1", 0.25, 2, 1), TypeError, "radius"),
         ((nodes, [[0, 1]], free, 2, 1.0, 0.0, 2, 1), ValueError, "max_step_deg"),
         ((nodes, [[0, 1]], free, 2, 1.0, 0.25, None, 1), TypeError, "draws"),
+        # issue 24: no node index is valid for no nodes (the message said only "edges")
+        ((np.zeros((0, 2)), [[0, 1]], free, 2, 1.0, 0.25, 2, 1), ValueError, "nodes"),
     ]:
         with pytest.raises(error, match=name):
             Roadmap(*args)
+
+
+def test_a_roadmap_by_hand_refuses_nodes_wider_than_its_test_takes():
+    from course_lib.roadmap import Roadmap
+
+    s = scenarios.PATH_1
+    test = collision_test(s.arm, s.workspace)  # two joints
+    nodes = np.zeros((2, 3))
+    with pytest.raises(ValueError, match=r"^test refused the configurations of nodes \(3 joints\)"):
+        Roadmap(nodes, [[0, 1]], test, 2, 1.0, 0.25, 2, 1)  # was accepted
+    assert Roadmap(nodes[:, :2], [[0, 1]], test, 2, 1.0, 0.25, 2, 1).ndim == 2

@@ -227,7 +227,7 @@ def test_step_counts_are_made_in_floats_and_bounded():
 # Issue 24: TWO_PI is defined once, in _constants; arm3.py and paths.py defined it again.
 
 # Modules that still define their own (their owners replace it by the import; must shrink).
-OWN_TWO_PI_TODAY = {"roadmap.py", "plotting/three_link.py"}
+OWN_TWO_PI_TODAY = {"plotting/three_link.py"}
 
 
 def test_two_pi_comes_from_constants_everywhere():
