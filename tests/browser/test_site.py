@@ -32,6 +32,11 @@ REPO = Path(__file__).resolve().parents[2]
 WCAG_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
 #: what the dark mode can change: the colours (the page's structure is the light mode's)
 DARK_RULES = ["color-contrast", "link-in-text-block"]
+#: the pages checked in the dark mode too: its colours come from the theme's and the site's
+#: style sheets, the same on every page, so one page of each kind shows them all (the front
+#: page, a notebook with check verdicts, code and an animation, the guide); axe takes about
+#: 12 s a page and mode here
+DARK_PAGES = {"index.html", "04_gradient_descent.html", "instructors.html"}
 #: the pages the site must have: the front page, the nine notebooks, the guide, the API
 PAGES = [
     "index.html",
@@ -182,15 +187,16 @@ def _axe(page, rules: list[str] | None = None) -> list[dict]:
 @pytest.mark.parametrize("name", PAGES)
 def test_page(site, site_page, name):
     """One page: its images load and have alt text, its internal links resolve, and axe
-    finds no serious or critical violation in the light mode (every rule) nor in the dark
-    mode (the rules that depend on the colours: contrast)."""
+    finds no serious or critical violation in the light mode (every rule) nor, on the
+    :data:`DARK_PAGES`, in the dark mode (the rules that depend on the colours: contrast)."""
     folder, base = site
     t0 = time.monotonic()
     _open(site_page, base + name)
     problems = _image_problems(site_page, name)
     problems += _link_problems(site_page, folder, base, name)
     site_page.add_script_tag(content=_axe_source())
-    for mode, rules in (("light", None), ("dark", DARK_RULES)):
+    modes = [("light", None)] + ([("dark", DARK_RULES)] if name in DARK_PAGES else [])
+    for mode, rules in modes:
         # the theme's own switch sets this attribute; its CSS follows it
         site_page.evaluate("mode => { document.documentElement.dataset.theme = mode; }", mode)
         problems += [
