@@ -13,10 +13,11 @@ just-noticeable difference to be told apart at a glance; 15 is what the course's
 distinct pairs keep (free and occupied: 72 or more; path and free: 50 or more), while the
 pairs a deuteranope confuses fall far below it (tab:green and tab:red: 5).
 
-Pairs that fail today are marked ``xfail(strict=True)`` with the colours proposed instead
-(:data:`PROPOSED`, tested to pass): changing them in ``course_lib/plotting/_style.py``
-changes the stored images of the notebooks, so it is left to a change that re-runs them,
-and the strict mark then fails until it is removed.
+A pair that fails is marked ``xfail(strict=True)`` in :data:`FAILING_TODAY` with the
+colours proposed instead (:data:`PROPOSED`, tested to pass), until a change that re-runs
+the notebooks puts them in ``course_lib/plotting/_style.py``; today none fails (start and
+goal, the wave's unreached cells and the basin map's reached and collision outcomes took
+the proposed colours).
 """
 
 from __future__ import annotations
@@ -98,12 +99,7 @@ PROPOSED = {
     },
 }
 #: pairs below the threshold with today's colours, and the change that fixes each
-FAILING_TODAY = {
-    "start/goal": "START_COLOR #4daf4a, GOAL_COLOR #a50f15 (deuteranopia: 5 today)",
-    "wave unreached/highest value": "WAVE_UNREACHED_COLOR #bdbdbd (tritanopia: 13 today)",
-    "basin reached/local_minimum": "reached #1b9e77 (deuteranopia: 12 today)",
-    "basin reached/collision": "reached #1b9e77, collision #ffd92f (protanopia: 8 today)",
-}
+FAILING_TODAY: dict[str, str] = {}
 
 
 def _worst(a: object, b: object) -> tuple[float, str]:

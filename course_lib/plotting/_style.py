@@ -20,18 +20,18 @@ CSPACE_CMAP = colors.ListedColormap([FREE_COLOR, OCCUPIED_COLOR], name="cspace")
 
 #: Wave-front map colours for the cells that carry no wave value.
 WAVE_OBSTACLE_COLOR = "#2b2b2b"
-WAVE_UNREACHED_COLOR = "#d9d9d9"
+WAVE_UNREACHED_COLOR = "#bdbdbd"
 
 #: Colours of a basin-of-success map, by outcome.
 BASIN_COLORS = {
     "occupied": "0.25",
-    "reached": "#4daf4a",
+    "reached": "#1b9e77",
     "local_minimum": "#e41a1c",
-    "collision": "#ff7f00",
+    "collision": "#ffd92f",
     "max_iterations": "#984ea3",
 }
-START_COLOR = "tab:green"
-GOAL_COLOR = "tab:red"
+START_COLOR = "#4daf4a"
+GOAL_COLOR = "#a50f15"
 ARM_COLOR = "C0"
 PATH_COLOR = "#ff4f4f"
 
