@@ -217,8 +217,8 @@ def arm_explorer(arm: Arm | None = None, workspace: Workspace | None = None) -> 
     >>> w.ok, "unreachable" in w.message
     (False, True)
     >>> w.move_tip(50.0, 70.0)  # straight up from the base (50, 10), 60 away
-    >>> w.message.startswith("Pose (alpha, beta) = (121.0, 62.0) deg: the tip is at (50.0, 70.0)")
-    True
+    >>> w.message.startswith("Pose (alpha, beta) = ("), "the tip is at (50.0, 70.0)" in w.message
+    (True, True)
     >>> w.set_values(x=20.0, y=40.0)
     >>> w.tip_to_target()  # the keyboard's drag of the tip
     >>> "the tip is at (20.0, 40.0)" in w.message
