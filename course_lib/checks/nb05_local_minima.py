@@ -282,9 +282,14 @@ def check_find_trap(
             "scenarios.DEFAULT.with_(...)."
         ) from None
     if sc.workspace != ws:
+        kept = (
+            "the course's (scenarios.DEFAULT.workspace)"
+            if workspace is None
+            else f"the one you were given ({clean(repr(ws), 200)})"
+        )
         raise Fail(
-            "your scenario changes the workspace; keep the course's (scenarios.DEFAULT."
-            "workspace) and change the arm, the start, the goal or an elbow."
+            f"your scenario changes the workspace; keep {kept} and change the arm, the start, "
+            "the goal or an elbow."
         )
     if not _task_changes(sc, given):
         tuned = [name for name in _TUNING if getattr(sc, name) != getattr(given, name)]

@@ -137,6 +137,18 @@ def test_find_trap_follows_the_instructors_scenario_and_workspace():
     assert "changes the workspace" in r.message
 
 
+def test_find_trap_names_the_workspace_it_was_given():
+    """With ``workspace=``, the refusal names that workspace, not the course's (it said
+    "keep the course's (scenarios.DEFAULT.workspace)" whatever it was given)."""
+    other = Workspace(obstacles=[Circle((35.0, 55.0), 8.0)])
+    r = checks.check_find_trap(lambda: scenarios.LOCAL_MINIMUM, workspace=other)
+    assert r.state == "failed" and "changes the workspace" in r.message
+    assert "DEFAULT" not in r.message and "the one you were given" in r.message
+    assert "Circle(center=(35.0, 55.0), radius=8.0)" in r.message
+    r = checks.check_find_trap(find_trap_other_workspace)  # no workspace=: the course's
+    assert "keep the course's (scenarios.DEFAULT.workspace)" in r.message
+
+
 # --------------------------------------------------------------------------------------
 # The slips of issue 20
 # --------------------------------------------------------------------------------------
