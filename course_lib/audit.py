@@ -114,13 +114,7 @@ _SYS = {"modules", "_getframe", "settrace", "setprofile", "monitoring", "setrecu
 _DUNDERS = {
     "__eq__",
     "__ne__",
-    "__lt__",
-    "__le__",
-    "__gt__",
-    "__ge__",
     "__bool__",
-    "__len__",
-    "__hash__",
     "__array__",
     "__array_ufunc__",
     "__array_function__",
@@ -131,9 +125,6 @@ _DUNDERS = {
     "__int__",
     "__index__",
     "__complex__",
-    "__str__",
-    "__repr__",
-    "__format__",
     "__getattr__",
     "__getattribute__",
     "__setattr__",
@@ -145,14 +136,12 @@ _DUNDERS = {
     "__reduce_ex__",
     "__setstate__",
     "__getstate__",
-    "__iter__",
-    "__getitem__",
-    "__abs__",
-    "__round__",
     "__ceil__",
     "__floor__",
 }
-_BASES = {"str", "int", "float", "bool", "tuple", "list", "dict", "ndarray", "Scenario", "Arm"}
+#: A class of an answer may order or print itself (``__lt__`` for a heap, ``__repr__``); these
+#: special methods, and these bases, are how a value lies to a check instead.
+_BASES = {"str", "int", "float", "bool", "ndarray", "Scenario", "Arm"}
 
 
 @dataclass(frozen=True)

@@ -533,3 +533,13 @@ def test_clear_widget_state_removes_the_saved_state():
 def test_the_worker_never_ran_in_this_process():
     assert not _worker.in_worker()
     assert signal.getitimer(signal.ITIMER_REAL)[0] == 0
+
+
+def test_an_answer_of_its_own_classes_that_only_order_or_print_audits_clean():
+    answer = (
+        "import heapq\n\n\nclass Item:\n    def __init__(self, cost, cell):\n"
+        "        self.cost, self.cell = cost, cell\n\n    def __lt__(self, other):\n"
+        "        return self.cost < other.cost\n\n    def __repr__(self):\n"
+        "        return f'Item({self.cost})'\n\n\nclass Path(list):\n    pass\n"
+    )
+    assert audit.audit_notebook(notebook(answer)) == []
