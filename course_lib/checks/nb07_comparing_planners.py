@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 import numpy as np
@@ -309,6 +309,32 @@ def _walled_in() -> Any:
     return scenarios().PATH_1.with_(workspace=ws, start=(20, 40), goal=(80, 40), goal_elbow="down")
 
 
+def _given_runs(given: Any, sc_mod: Any) -> list[tuple[str, Any]]:
+    """(label, scenario) for an instructor's set-ups: a name -> Scenario mapping or a sequence.
+
+    A course set-up is labelled ``scenarios.NAME``; another by its key in a mapping, or by its
+    place in a sequence.
+    """
+    names = {id(v): k for k, v in sc_mod.ALL.items()}
+    if isinstance(given, Mapping):
+        items = [(f"the set-up {str(key)!r}", sc) for key, sc in given.items()]
+    elif isinstance(given, (str, bytes)) or not isinstance(given, Iterable):
+        raise TypeError(
+            "scenarios must be a sequence of Scenario or a mapping of names to Scenario, got "
+            f"{type(given).__name__}"
+        )
+    else:
+        items = [(f"the set-up {k + 1}", sc) for k, sc in enumerate(given)]
+    runs = []
+    for label, sc in items:
+        if not isinstance(sc, sc_mod.Scenario):
+            raise TypeError(
+                f"scenarios must hold Scenario objects, got {type(sc).__name__} for {label}"
+            )
+        runs.append((f"scenarios.{names[id(sc)]}" if id(sc) in names else label, sc))
+    return runs
+
+
 @check("better_planner")
 def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = None) -> str:
     """Check ``better_planner(scenario) -> "descent" | "wavefront" | "neither"``.
@@ -318,8 +344,10 @@ def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = 
     allowed) on ``cs = scenario.cspace()``; of those that reach the goal, the better is the
     one whose tip travels less (:func:`check_path_length_workspace`'s length with
     ``substeps=1``); ``"neither"`` if none does. Judged on ``scenarios`` (default
-    ``scenarios.PATH_1`` and ``scenarios.LOCAL_MINIMUM``, as the notebook says, and two
-    set-ups it does not show, so that no constant answer passes). Where the answer calls
+    ``scenarios.PATH_1`` and ``scenarios.LOCAL_MINIMUM``, as the notebook says) and always
+    on two set-ups the notebook does not show (one the descent wins, one neither planner
+    solves; one already among ``scenarios`` is not judged twice), so that no constant
+    answer passes. Where the answer calls
     ``path_length_workspace`` or ``path_length_joint``, the course's are lent in place of
     the student's own.
 
@@ -327,8 +355,9 @@ def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = 
     ----------
     better_planner : callable
         The student's function.
-    scenarios : sequence of Scenario, optional
-        An instructor's set-ups instead of the default four.
+    scenarios : sequence of Scenario or mapping of str to Scenario, optional
+        An instructor's set-ups (a notebook's ``SETUPS``) in place of ``PATH_1`` and
+        ``LOCAL_MINIMUM``; a mapping's keys name them in the messages.
 
     Returns
     -------
@@ -339,6 +368,10 @@ def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = 
     >>> def better_planner(scenario):
     ...     return "wavefront"
     >>> check_better_planner(better_planner).state
+    'failed'
+    >>> from course_lib import scenarios
+    >>> mine = {"LOCAL_MINIMUM": scenarios.LOCAL_MINIMUM}  # the wave-front wins there, but
+    >>> check_better_planner(better_planner, scenarios=mine).state  # the unseen set-ups stay
     'failed'
     """
     need_function(better_planner, "better_planner")
@@ -356,19 +389,20 @@ def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = 
 
 def _better_planner(better_planner: Callable[[Any], Any], given: Any) -> str:
     sc_mod = scenarios()
+    unseen = [
+        ("a set-up the notebook does not show (PATH_3)", _open_room()),
+        ("a set-up the notebook does not show (a post splits the C-space)", _walled_in()),
+    ]
     if given is None:
         runs = [
             ("scenarios.PATH_1", sc_mod.PATH_1),
             ("scenarios.LOCAL_MINIMUM", sc_mod.LOCAL_MINIMUM),
-            ("a set-up the notebook does not show (PATH_3)", _open_room()),
-            ("a set-up the notebook does not show (a post splits the C-space)", _walled_in()),
+            *unseen,
         ]
     else:
-        names = {id(v): k for k, v in sc_mod.ALL.items()}
-        runs = [
-            (f"scenarios.{names[id(sc)]}" if id(sc) in names else f"the set-up {k + 1}", sc)
-            for k, sc in enumerate(given)
-        ]
+        runs = _given_runs(given, sc_mod)
+        judged = [sc for _, sc in runs]
+        runs += [(name, sc) for name, sc in unseen if sc not in judged]
     for name, sc in runs:
         where = f"for {name}"
         value = run(better_planner, "better_planner", where, sc, helpers=_PLANNER_HELPERS)

@@ -195,8 +195,12 @@ def test_a_wrong_answer_fails_with_the_hint_naming_its_slip(name, k):
 
 def test_better_planner_and_cspace_checks_follow_the_instructors_set_ups():
     always = better_planner_always_descent
+    # on the instructor's set-ups the descent wins, but the unseen set-up no planner solves
+    # is judged as well: a constant answer fails (it passed, judged on these two only)
+    r = checks.check_better_planner(always, scenarios=(scenarios.PATH_1, scenarios.PATH_3))
+    assert r.state == "failed" and "a post splits the C-space" in r.message
     assert checks.check_better_planner(
-        always, scenarios=(scenarios.PATH_1, scenarios.PATH_3)
+        MODELS["better_planner"], scenarios=(scenarios.PATH_1, scenarios.PATH_3)
     ).passed
     r = checks.check_better_planner(always, scenarios=(scenarios.PATH_2.with_(goal_elbow="down"),))
     assert r.state == "failed" and "For the set-up 1 " in r.message
@@ -212,6 +216,48 @@ def test_better_planner_and_cspace_checks_follow_the_instructors_set_ups():
 def test_no_constant_answer_passes_better_planner():
     for answer in ("descent", "wavefront", "neither"):
         assert not checks.check_better_planner(lambda s, a=answer: a).passed
+
+
+def course_setups() -> dict[str, scenarios.Scenario]:
+    """Notebook 07's ``SETUPS``: name -> Scenario."""
+    return {n: scenarios.ALL[n] for n in ("PATH_1", "PATH_2", "PATH_3", "LOCAL_MINIMUM")}
+
+
+@pytest.mark.parametrize(
+    "given",
+    [
+        course_setups(),
+        {"PATH_1": scenarios.PATH_1},
+        {"mine": scenarios.PATH_1.with_(arm=Arm(38, 32, base=(50, 10)))},
+        [scenarios.LOCAL_MINIMUM],
+    ],
+    ids=["07's SETUPS", "one", "an instructor's own", "a list"],
+)
+def test_no_constant_answer_passes_better_planner_on_a_notebooks_set_ups(given):
+    """Given set-ups, the check still adds its unseen ones (it judged the given only, so
+    "descent" passed on {"PATH_1": ...}, and "wavefront" on [LOCAL_MINIMUM])."""
+    for answer in ("descent", "wavefront", "neither"):
+        r = checks.check_better_planner(lambda s, a=answer: a, scenarios=given)
+        assert r.state == "failed", (answer, r.message)
+    assert checks.check_better_planner(MODELS["better_planner"], scenarios=given).passed
+
+
+def test_better_planner_judges_a_mapping_by_its_names_and_each_set_up_once():
+    always = better_planner_always_descent
+    mine = scenarios.PATH_2.with_(goal_elbow="down")
+    r = checks.check_better_planner(always, scenarios={"mine": mine})
+    assert r.state == "failed" and r.message.startswith("For the set-up 'mine' "), r.message
+    r = checks.check_better_planner(MODELS["better_planner"], scenarios=course_setups())
+    # the four, and of the unseen two only the walled-in one: PATH_3 is among them already
+    assert r.passed and "all 5 set-ups" in r.message, r.message
+    r = checks.check_better_planner(MODELS["better_planner"])  # the default: as before
+    assert r.passed and "all 4 set-ups" in r.message, r.message
+
+
+@pytest.mark.parametrize("bad", [3, "PATH_1", ["PATH_1"], {"PATH_1": "PATH_1"}])
+def test_better_planner_refuses_set_ups_that_are_not_scenarios(bad):
+    r = checks.check_better_planner(MODELS["better_planner"], scenarios=bad)
+    assert r.state != "passed" and "scenarios must" in r.message, r.message
 
 
 def test_tip_length_reference_tends_to_the_arc_and_is_a_chord_sum_at_one_substep():
