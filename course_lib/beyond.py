@@ -1,7 +1,7 @@
 """The measurements of notebook 08 as functions, so its tables are one call each.
 
 * :func:`length_table`: joint-space length and tip travel of descent, the plain wave and the
-  weighted wave, each as planned and shortened, on the course's set-ups.
+  weighted wave, each as planned and shortened, on the course's set-ups or a notebook's.
 * :func:`growth_table`: cells, memory and build time of the C-space against resolution, for
   two and three joints.
 * :func:`roadmap_table`: the roadmap's success over seeds, its path lengths before and after
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from functools import partial
 from typing import Any
 
@@ -49,6 +49,86 @@ __all__ = [
 SETUPS: tuple[str, ...] = ("PATH_1", "PATH_2", "PATH_3", "LOCAL_MINIMUM")
 
 Row = dict[str, Any]
+
+#: What :func:`length_table` and :func:`roadmap_table` compare: names of the course's
+#: set-ups (keys of ``scenarios.ALL``) and Scenario objects, or a mapping name -> Scenario.
+Setups = Iterable[str | scenarios.Scenario] | Mapping[str, scenarios.Scenario]
+
+_SETUPS_RULE = (
+    "setups must be names of the course's set-ups (keys of scenarios.ALL) or Scenario "
+    "objects, or a mapping of names to Scenario objects"
+)
+
+
+def _course_name(s: scenarios.Scenario) -> str | None:
+    """The course's name of a set-up equal to ``s`` (``PATH_1`` before its alias ``DEFAULT``)."""
+    for name in (*SETUPS, *scenarios.ALL):
+        if scenarios.ALL[name] == s:
+            return name
+    return None
+
+
+def _named_setups(setups: Setups) -> list[tuple[str, scenarios.Scenario]]:
+    """``setups`` as ``(name, Scenario)`` pairs, the names the tables print.
+
+    A name is looked up in ``scenarios.ALL``; a Scenario is named by the course's name of an
+    equal set-up, else ``"set-up k"`` (``k`` its place, from 1); a mapping's keys are its
+    names.
+
+    Parameters
+    ----------
+    setups : iterable of str or Scenario, or mapping of str to Scenario
+        What to compare, in order.
+
+    Returns
+    -------
+    list of (str, Scenario)
+
+    Raises
+    ------
+    TypeError
+        For ``setups`` that is a single string or not iterable, an item that is neither a
+        name nor a Scenario, a mapping key that is not a string or a value that is not a
+        Scenario.
+    ValueError
+        For a name that is not one of the course's set-ups.
+
+    Examples
+    --------
+    >>> from course_lib import Arm
+    >>> mine = scenarios.PATH_1.with_(arm=Arm(38, 32, base=(50, 10)))
+    >>> [name for name, _ in _named_setups([scenarios.PATH_1, "PATH_2", mine])]
+    ['PATH_1', 'PATH_2', 'set-up 3']
+    >>> [name for name, _ in _named_setups({"mine": mine})]
+    ['mine']
+    >>> _named_setups(["PATH_9"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: setups must be names of the course's set-ups ...; 'PATH_9' is not one of [...]
+    """
+    if isinstance(setups, Mapping):
+        out = []
+        for key, s in setups.items():
+            if not isinstance(key, str) or not isinstance(s, scenarios.Scenario):
+                raise TypeError(
+                    f"{_SETUPS_RULE}; got {type(key).__name__} {key!r} -> {type(s).__name__}"
+                )
+            out.append((key, s))
+        return out
+    if isinstance(setups, (str, bytes)) or not isinstance(setups, Iterable):
+        raise TypeError(f"{_SETUPS_RULE}; got {type(setups).__name__} {setups!r}")
+    out = []
+    for k, item in enumerate(setups):
+        if isinstance(item, scenarios.Scenario):
+            out.append((_course_name(item) or f"set-up {k + 1}", item))
+        elif isinstance(item, str):
+            if item not in scenarios.ALL:
+                raise ValueError(f"{_SETUPS_RULE}; {item!r} is not one of {sorted(scenarios.ALL)}")
+            out.append((item, scenarios.ALL[item]))
+        else:
+            raise TypeError(f"{_SETUPS_RULE}; got {type(item).__name__} {item!r}")
+    return out
+
 
 #: Columns of :func:`length_table` for :func:`format_table`: (key, heading, format).
 LENGTH_COLUMNS: tuple[tuple[str, str, str], ...] = (
@@ -142,7 +222,7 @@ def best_time(fn: Callable[[], object], repeat: int = 3) -> float:
     return min(times)
 
 
-def length_table(setups: Iterable[str] = SETUPS) -> list[Row]:
+def length_table(setups: Setups = SETUPS) -> list[Row]:
     """Joint length and tip travel of every grid planner, as planned and shortened.
 
     Each row: ``setup``, ``planner``, ``status``, ``joint_deg`` and ``tip`` (workspace
@@ -151,6 +231,18 @@ def length_table(setups: Iterable[str] = SETUPS) -> list[Row]:
     whether the planned path passes the dense check. A path that did not reach the goal
     (descent trapped) is not shortened (its ``*_short`` are NaN).
 
+    Parameters
+    ----------
+    setups : iterable of str or Scenario, or mapping of str to Scenario
+        The set-ups (default the course's four, :data:`SETUPS`): a notebook passes its
+        own. A name is one of ``scenarios.ALL``; a Scenario is named as the course's equal
+        set-up, else ``"set-up k"`` (``k`` its place, from 1); a mapping's keys name its.
+
+    Returns
+    -------
+    list of dict
+        One row per set-up and planner, in that order.
+
     Examples
     --------
     >>> rows = length_table(["PATH_1"])
@@ -158,10 +250,11 @@ def length_table(setups: Iterable[str] = SETUPS) -> list[Row]:
     ['descent', 'wave', 'weighted wave']
     >>> all(r["joint_deg_short"] <= r["joint_deg"] for r in rows)
     True
+    >>> [r["setup"] for r in length_table({"mine": scenarios.PATH_3})][:1]
+    ['mine']
     """
     rows = []
-    for name in setups:
-        s = scenarios.ALL[name]
+    for name, s in _named_setups(setups):
         check = partial(first_collision, s.arm, s.workspace)
         for planner, plan in GRID_PLANNERS.items():
             r = plan(s)
@@ -220,7 +313,7 @@ def growth_table(
 
 
 def roadmap_table(
-    setups: Iterable[str] = SETUPS,
+    setups: Setups = SETUPS,
     seeds: int = 20,
     samples2: int = 200,
     samples3: int = 300,
@@ -230,17 +323,33 @@ def roadmap_table(
     Each row: ``setup``, ``joints``, ``samples``, ``reached`` (seeds out of ``seeds``),
     ``joint_deg`` and ``joint_deg_short`` (mean over the seeds that reached, before and
     after shortening), ``tip`` and ``tip_short`` likewise, ``ms`` (median build plus
-    query time) and ``all_clear``: every reported path passed the dense re-check.
+    query time) and ``all_clear``: every reported path passed the dense re-check. The
+    three-link task's row, ``"3-link"``, comes last.
+
+    Parameters
+    ----------
+    setups : iterable of str or Scenario, or mapping of str to Scenario
+        The two-link set-ups, named as in :func:`length_table` (default the course's
+        four, :data:`SETUPS`): a notebook passes its own.
+    seeds : int
+        Roadmaps per set-up, seeds ``0`` to ``seeds - 1``.
+    samples2, samples3 : int
+        Samples of the two- and the three-link roadmaps.
+
+    Returns
+    -------
+    list of dict
 
     Examples
     --------
     >>> row = roadmap_table(["PATH_1"], seeds=2)[0]
     >>> row["reached"], row["all_clear"]
     (2, True)
+    >>> [r["setup"] for r in roadmap_table([scenarios.PATH_1], seeds=1)]
+    ['PATH_1', '3-link']
     """
     tasks = []
-    for name in setups:
-        s = scenarios.ALL[name]
+    for name, s in _named_setups(setups):
         check = partial(first_collision, s.arm, s.workspace)
         tasks.append((name, s.arm, s.workspace, s.start_q(), s.goal_q(), samples2, check))
     test3 = collision_test(ARM3, scenarios.WORKSPACE)

@@ -6,6 +6,7 @@ import math
 from functools import partial
 
 import numpy as np
+import pytest
 
 from course_lib import scenarios
 from course_lib.beyond import format_table, growth_table, length_table, roadmap_table
@@ -72,3 +73,44 @@ def test_best_time_checks_fn_and_repeat_naming_them():
     with pytest.raises(ValueError, match="^repeat must be an integer >= 1, got 0"):
         best_time(lambda: None, repeat=0)  # was "min() arg is an empty sequence"
     assert best_time(lambda: None, repeat=2) >= 0.0
+
+
+def test_the_tables_take_scenarios_and_mappings_as_well_as_names():
+    """A notebook passes its own set-ups (the tables took names of scenarios.ALL only:
+    a Scenario raised KeyError, a mapping was read as its keys)."""
+    from course_lib import Arm
+
+    mine = scenarios.PATH_1.with_(arm=Arm(38, 32, base=(50, 10)))
+    rows = length_table([scenarios.PATH_1, mine])
+    assert [r["setup"] for r in rows] == ["PATH_1"] * 3 + ["set-up 2"] * 3
+    by_name = length_table(["PATH_1"])
+    assert rows[:3] == by_name  # the course's set-up as an object: the same rows
+    wave = wavefront_path(mine.cspace(), mine.start_q(), mine.goal_q())
+    assert math.isclose(rows[4]["tip"], tip_travel(mine.arm, wave.path))  # mine's own arm
+    rows = length_table({"mine": mine, "trap": scenarios.LOCAL_MINIMUM})
+    assert [(r["setup"], r["planner"]) for r in rows][::3] == [
+        ("mine", "descent"),
+        ("trap", "descent"),
+    ]
+    assert rows[3]["status"] == "local_minimum"
+    rows = roadmap_table({"mine": mine}, seeds=1, samples3=100)
+    assert [r["setup"] for r in rows] == ["mine", "3-link"]
+    assert rows[0]["tip"] > 0 and rows[0]["all_clear"]
+
+
+@pytest.mark.parametrize(
+    ("bad", "error", "words"),
+    [
+        ("PATH_1", TypeError, "got str 'PATH_1'"),
+        (3, TypeError, "got int 3"),
+        ([None], TypeError, "got NoneType None"),
+        (["PATH_9"], ValueError, "'PATH_9' is not one of"),
+        ({"a": "PATH_1"}, TypeError, "got str 'a' -> str"),
+        ({1: scenarios.PATH_1}, TypeError, "got int 1 -> Scenario"),
+    ],
+)
+def test_the_tables_name_setups_when_refusing_them(bad, error, words):
+    for table in (length_table, roadmap_table):
+        with pytest.raises(error, match="^setups must be names of the course's set-ups") as e:
+            table(bad)
+        assert words in str(e.value)
