@@ -2,17 +2,26 @@
 
 Tests under ``tests/`` in the files named by :data:`ONCE` prove something that does not
 depend on the Python interpreter or on the versions of the libraries: nbgrader end to end
-(in its own environment), the claims of the notebooks' prose, and the notebooks re-run under
-other set-ups. They get the ``once`` marker, so CI runs them in its main run only
-(``-m "not once"`` in the minimum-versions and other-Python runs, see ``.ci/run``); a plain
-``pytest`` runs them like any other test.
+(in its own environment), the claims of the notebooks' prose, the notebooks re-run under
+other set-ups, the reading-copy site's build (pinned Sphinx) and the figures' colours. They
+get the ``once`` marker, so CI runs them in its main run only (``-m "not once"`` in the
+minimum-versions and other-Python runs, see ``.ci/run``); a plain ``pytest`` runs them like
+any other test.
 """
 
 from __future__ import annotations
 
 import pytest
 
-ONCE = frozenset({"test_nbgrader.py", "test_claims.py", "test_retarget.py"})
+ONCE = frozenset(
+    {
+        "test_nbgrader.py",
+        "test_claims.py",
+        "test_retarget.py",
+        "test_site_build.py",
+        "test_colours.py",
+    }
+)
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:

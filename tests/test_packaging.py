@@ -97,7 +97,8 @@ def _imports_of(*folders: str) -> set[str]:
     # harness of tests/browser)
     files = [f for folder in folders for f in (ROOT / folder).rglob("*.py")]
     dirs = [d for folder in folders for d in (ROOT / folder).rglob("*") if d.is_dir()]
-    local = {f.stem for f in files} | {d.name for d in dirs}
+    # (and the folders themselves: tests import tools.mutation)
+    local = {f.stem for f in files} | {d.name for d in dirs} | set(folders)
     names: set[str] = set()
     for f in files:
         names |= _top_imports(f.read_text(encoding="utf-8"))
@@ -124,8 +125,8 @@ def test_every_import_of_course_lib_and_the_notebooks_is_a_declared_runtime_depe
     assert not missing, f"imported but not in pyproject's dependencies: {sorted(missing)}"
 
 
-def test_every_import_of_the_tests_and_benchmarks_is_declared_runtime_or_test():
-    imported = _imports_of("tests", "benchmarks")
+def test_every_import_of_the_tests_benchmarks_and_tools_is_declared_runtime_or_test():
+    imported = _imports_of("tests", "benchmarks", "tools")
     declared = _names(RUNTIME) | _names(TEST)
     # packaging comes with pip, pytest and jupyterlab; tomli is the Python 3.10 tomllib.
     others = imported - {"packaging", "tomli", "tomllib"}
