@@ -866,6 +866,14 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
         ("None", "empty"),
         "matplotlib's: None the default line style, an empty string no line",
     ),
+    ("plotting.three_link:draw_joint_path", "path"): (
+        ("wrong shape",),
+        "a path of any number of joints",
+    ),
+    ("plotting.three_link:draw_wave_contours", "values"): (
+        ("inf", "wrong shape"),
+        "+inf marks the cells with no wave (left out); a grid of any 2-D shape",
+    ),
 }
 
 # -- what does not hold today (the owners of these modules fix them; the table must shrink) ---
@@ -898,32 +906,6 @@ KNOWN_FAILURES: dict[tuple[str, str], str] = {
     ("checks.harness:CheckResult", "output"): "None, int, bool, nan, empty: accepted",
     ("checks.harness:as_number", "fname"): "None, int, bool, nan, empty: accepted",
     ("checks.harness:as_number", "where"): "None, int, bool, nan, empty: accepted",
-    ("plotting.three_link:draw_arm3", "arm"): "None, str, number, nan: AttributeError",
-    ("plotting.three_link:draw_arm3", "q"): "str: ValueError not naming it",
-    ("plotting.three_link:draw_cspace3_slice", "cspace"): "None, str, number, nan: AttributeError",
-    ("plotting.three_link:draw_cspace3_slice", "i"): (
-        "None, bool, empty: TypeError not naming it; str, float, nan: IndexError"
-    ),
-    ("plotting.three_link:draw_joint_path", "path"): (
-        "None, str, bool: ValueError not naming it; nan, inf, wrong shape: accepted"
-        "; empty: IndexError"
-    ),
-    ("plotting.three_link:draw_roadmap", "roadmap"): "None, str, number, nan: AttributeError",
-    ("plotting.three_link:draw_wave_contours", "color"): (
-        "None: accepted; int, bool, nan: TypeError not naming it"
-    ),
-    ("plotting.three_link:draw_wave_contours", "label"): "int, bool, nan, empty: accepted",
-    ("plotting.three_link:draw_wave_contours", "levels"): (
-        "None, bool: TypeError not naming it; str: ValueError not naming it; nan, empty: accepted"
-    ),
-    ("plotting.three_link:draw_wave_contours", "resolution_deg"): (
-        "nan, inf, bool: accepted; None, str: TypeError not naming it"
-        "; wrong shape, empty: ValueError not naming it"
-    ),
-    ("plotting.three_link:draw_wave_contours", "values"): (
-        "str: ValueError not naming it; nan, inf, wrong shape: accepted"
-        "; empty: TypeError not naming it"
-    ),
     ("widgets._base:Explorer.click", "ax"): "None, str, number, nan: AttributeError",
     ("widgets._base:Explorer.click", "x"): (
         "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"

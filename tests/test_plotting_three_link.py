@@ -79,3 +79,92 @@ def test_contours_and_joint_path_have_labelled_axes():
     lines = draw_joint_path(np.radians([[350.0, 0, 0], [10.0, 0, 0]]))
     np.testing.assert_allclose(lines[0].get_ydata(), [350, 370])  # unwrapped, the short way
     assert lines[0].axes.get_ylabel() == "joint angle (deg)"
+
+
+# -- issue 24: bad arguments refused at the entry, naming them, before any figure is made ---
+_NAN = float("nan")
+
+
+def _bad_calls():
+    cs = build_cspace3(ARM3, scenarios.WORKSPACE, 60)  # 6 slices
+    s = scenarios.PATH_1
+    rm = build_roadmap(collision_test(s.arm, s.workspace), 2, samples=10, seed=0)
+    grid = np.arange(16.0).reshape(4, 4)
+    return [
+        (lambda: draw_arm3(None, START3), TypeError, "arm must be an Arm3"),
+        (lambda: draw_arm3(s.arm, START3), TypeError, "arm must be an Arm3"),  # two links
+        (lambda: draw_arm3(ARM3, "abc"), TypeError, "q must be finite configurations"),
+        (lambda: draw_arm3(ARM3, [_NAN, 0, 0]), ValueError, "q must be finite configurations"),
+        (lambda: draw_arm3(ARM3, [0.0, 0.0]), ValueError, "q must be finite configurations"),
+        (lambda: draw_arm3(ARM3, np.zeros((2, 2, 3))), ValueError, "q must be one config"),
+        (lambda: draw_cspace3_slice(None, 1), TypeError, "cspace must be a CSpace3"),
+        (lambda: draw_cspace3_slice(cs, "x"), TypeError, "i must be an integer"),
+        (lambda: draw_cspace3_slice(cs, 1.0), TypeError, "i must be an integer"),
+        (lambda: draw_cspace3_slice(cs, True), TypeError, "i must be an integer"),
+        (lambda: draw_cspace3_slice(cs, 6), ValueError, r"i must be an integer in \[0, 5\]"),
+        (lambda: draw_cspace3_slice(cs, -1), ValueError, r"i must be an integer in \[0, 5\]"),
+        (lambda: draw_cspace3_slice(cs, 1, path_cells=[[0.5, 0, 0]]), TypeError, "path_cells"),
+        (lambda: draw_cspace3_slice(cs, 1, path_cells=[[1, 0]]), ValueError, "path_cells"),
+        (lambda: draw_cspace3_slice(cs, 1, path_cells=[[1, 0, 6]]), ValueError, "path_cells"),
+        (lambda: draw_roadmap(None), TypeError, "roadmap must be a Roadmap"),
+        (lambda: draw_roadmap(rm, path=[[_NAN, 0.0]]), ValueError, "path must be finite conf"),
+        (lambda: draw_roadmap(rm, path=np.zeros((3, 3))), ValueError, "path must be finite conf"),
+        (lambda: draw_roadmap(rm, path=np.zeros((1, 2, 2))), ValueError, "path must be a path"),
+        (lambda: draw_roadmap(rm, path="abc"), TypeError, "path must be finite conf"),
+        (lambda: draw_joint_path(None), TypeError, "path must be a path"),
+        (lambda: draw_joint_path([[0.0, np.inf, 0.0]]), ValueError, "path must be a path"),
+        (lambda: draw_joint_path(np.zeros((0, 3))), ValueError, "path must be a path"),
+        (lambda: draw_joint_path(np.zeros((2, 3)), names=["a", "b"]), ValueError, "names"),
+        (lambda: draw_joint_path(np.zeros((2, 3)), names="abc"), TypeError, "names"),
+        (lambda: draw_wave_contours("abc", resolution_deg=1, levels=[1]), TypeError, "values"),
+        (lambda: draw_wave_contours(grid * _NAN, resolution_deg=1, levels=[1]), ValueError, "val"),
+        (lambda: draw_wave_contours(-np.inf + grid, resolution_deg=1, levels=[1]), ValueError, "v"),
+        (lambda: draw_wave_contours(grid[:1], resolution_deg=1, levels=[1]), ValueError, "values"),
+        (lambda: draw_wave_contours(grid, resolution_deg=_NAN, levels=[1]), ValueError, "resol"),
+        (lambda: draw_wave_contours(grid, resolution_deg=True, levels=[1]), TypeError, "resol"),
+        (lambda: draw_wave_contours(grid, resolution_deg=0, levels=[1]), ValueError, "resol"),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=[]), ValueError, "levels"),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=[5, 3]), ValueError, "levels"),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=[_NAN]), ValueError, "levels"),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=None), TypeError, "levels"),
+        (
+            lambda: draw_wave_contours(grid, resolution_deg=1, levels=[1], color=None),
+            TypeError,
+            "c",
+        ),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=[1], label=""), ValueError, "l"),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=[1], label=3), TypeError, "l"),
+        (lambda: draw_wave_contours(grid, resolution_deg=1, levels=[1], ax="ax"), TypeError, "ax"),
+    ]
+
+
+def test_bad_arguments_are_refused_naming_them_before_a_figure_is_made():
+    plt.close("all")
+    for k, (bad, error, words) in enumerate(_bad_calls()):
+        with pytest.raises(error, match=words):
+            bad()
+        assert not plt.get_fignums(), f"call {k} made a figure before refusing"
+
+
+def test_a_wave_with_unreached_cells_is_drawn_without_them():
+    occ = np.zeros((20, 20), dtype=bool)
+    occ[5:15, 9:11] = True  # a wall: its cells are +inf
+    cost = weighted_costs(occ, (2, 10))
+    assert np.isinf(cost).any()
+    (cs,) = draw_wave_contours(cost, resolution_deg=2, levels=[4, 8])
+    assert list(cs.levels) == [4, 8]
+    # the wall's cells are left out: every vertex lies in a grid square of four reached cells
+    xy = np.concatenate(cs.allsegs[0] + cs.allsegs[1]) / 2  # grid units
+    assert len(xy) > 10
+    lo, hi = np.floor(xy + 1e-9).astype(int), np.ceil(xy - 1e-9).astype(int)
+    for i in (lo[:, 0], hi[:, 0]):
+        for j in (lo[:, 1], hi[:, 1]):
+            assert not occ[i, j].any()
+
+
+def test_an_empty_roadmap_path_draws_an_empty_collection():
+    """The roadmap explorer passes ``nodes[:0]`` when no path is found, to keep its artists."""
+    s = scenarios.PATH_1
+    rm = build_roadmap(collision_test(s.arm, s.workspace), 2, samples=10, seed=0)
+    lines, dots, route = draw_roadmap(rm, path=rm.nodes[:0])
+    assert route.get_label() == "path" and len(route.get_segments()) == 0

@@ -224,10 +224,8 @@ def test_step_counts_are_made_in_floats_and_bounded():
     assert V.step_counts("max_step_deg", np.radians([9.0]), 1.0, limit=10).tolist() == [9]
 
 
-# Issue 24: TWO_PI is defined once, in _constants; arm3.py and paths.py defined it again.
-
-# Modules that still define their own (their owners replace it by the import; must shrink).
-OWN_TWO_PI_TODAY = {"plotting/three_link.py"}
+# Issue 24: TWO_PI is defined once, in _constants; arm3.py, paths.py and
+# plotting/three_link.py defined it again.
 
 
 def test_two_pi_comes_from_constants_everywhere():
@@ -245,12 +243,12 @@ def test_two_pi_comes_from_constants_everywhere():
         if p.name != "_constants.py"
         and re.search(r"^TWO_PI\s*(:[^=]*)?=", p.read_text(encoding="utf-8"), re.M)
     }
-    assert defining <= OWN_TWO_PI_TODAY, f"define TWO_PI only in _constants: {defining}"
-    assert not OWN_TWO_PI_TODAY - defining, "these import it now: take them out of the set"
+    assert not defining, f"define TWO_PI only in _constants, import it from there: {defining}"
     for name in (
         "arm3",
         "paths",
         "kinematics",
         "wavefront",
+        "plotting.three_link",
     ):  # (course_lib.wavefront is a function)
         assert importlib.import_module(f"course_lib.{name}").TWO_PI is _constants.TWO_PI

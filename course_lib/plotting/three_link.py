@@ -14,8 +14,11 @@ import numpy as np
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
+from .._constants import TWO_PI
+from .._validate import configurations, finite_array, integer, number
+from .._validate import path as valid_path
 from ..arm3 import Arm3, CSpace3
 from ..roadmap import Roadmap
 from . import _style as P
@@ -28,7 +31,6 @@ __all__ = [
     "draw_joint_path",
 ]
 
-TWO_PI = 2.0 * np.pi
 FREE_COLOR = "#440154"
 OCCUPIED_COLOR = "#fde725"
 
@@ -36,7 +38,34 @@ OCCUPIED_COLOR = "#fde725"
 def _axes(ax: Axes | None, figsize: tuple[float, float] = (5.0, 4.5)) -> Axes:
     if ax is None:
         _, ax = plt.subplots(figsize=figsize, layout="constrained")
-    return ax
+        return ax
+    return P._need("ax", ax, Axes)
+
+
+def _wave_values(values: ArrayLike) -> NDArray[np.float64]:
+    """``values`` as a float grid of at least 2 x 2: numbers, ``+inf`` allowed (no wave)."""
+    rule = "a 2-D grid (at least 2 x 2) of wave values: numbers, or +inf where there is none"
+    try:
+        raw = np.asarray(values)
+    except (TypeError, ValueError):  # ragged nesting: finite_array says so, naming it
+        raw = None
+    if raw is not None and raw.dtype.kind == "f":
+        finite_array("values", np.where(raw == np.inf, 0.0, raw), rule)
+    else:
+        finite_array("values", values, rule)
+    v = np.asarray(values, dtype=float)
+    if v.ndim != 2 or min(v.shape) < 2:
+        raise ValueError(f"values must be {rule}, got shape {v.shape}")
+    return v
+
+
+def _levels(levels: Sequence[float]) -> list[float]:
+    """``levels`` as a list: finite, increasing, at least one (matplotlib's own rule)."""
+    rule = "a non-empty increasing sequence of finite contour levels"
+    lv = finite_array("levels", levels, rule)
+    if lv.ndim != 1 or lv.size == 0 or np.any(np.diff(lv) <= 0):
+        raise ValueError(f"levels must be {rule}, got {np.asarray(levels).tolist()!r:.80}")
+    return list(levels)
 
 
 def draw_wave_contours(
@@ -51,7 +80,32 @@ def draw_wave_contours(
     """Contour lines of a wave over a 2-D grid: a cost or a step count, in grid steps.
 
     ``values[i, j]`` belongs to ``(i, j) * resolution_deg`` degrees, drawn with the first
-    index along x; non-finite values (obstacles, unreached) are left out.
+    index along x; ``+inf`` values (obstacles, unreached) are left out.
+
+    Parameters
+    ----------
+    values : array_like, shape (N, M)
+        The wave, ``N, M >= 2``: numbers, ``+inf`` where there is none (NaN is refused).
+    resolution_deg : float
+        The grid spacing, degrees, ``> 0``.
+    levels : sequence of float
+        The contour levels: finite, increasing, at least one.
+    ax : Axes, optional
+        Where to draw; a new figure when None.
+    color : str
+        The lines' colour (a matplotlib colour).
+    label : str, optional
+        A legend entry for the lines (a non-empty string), or None for none.
+
+    Returns
+    -------
+    list of Artist
+        The ``ContourSet``, then the legend proxy ``Line2D`` when ``label`` is given.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a bad argument, naming it.
 
     Examples
     --------
@@ -60,13 +114,22 @@ def draw_wave_contours(
     >>> artists = draw_wave_contours(cost, resolution_deg=1, levels=[3, 6, 9])
     >>> artists[0].axes.get_xlabel()
     'alpha (deg)'
+    >>> draw_wave_contours(cost, resolution_deg=float("nan"), levels=[3])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: resolution_deg must be a finite number > 0 (degrees), got nan
     """
-    v = np.ma.masked_invalid(np.asarray(values, dtype=float))
+    raw = _wave_values(values)
+    resolution_deg = number("resolution_deg", resolution_deg, low=0.0, strict=True, unit="degrees")
+    levels = _levels(levels)
+    P._colour("color", color)
+    P._label("label", label)
+    v = np.ma.masked_invalid(raw)
     ax = _axes(ax)
     n, m = v.shape
     x = np.arange(n) * resolution_deg
     y = np.arange(m) * resolution_deg
-    cs = ax.contour(x, y, v.T, levels=list(levels), colors=color, linewidths=1.2)
+    cs = ax.contour(x, y, v.T, levels=levels, colors=color, linewidths=1.2)
     artists: list[Artist] = [cs]
     if label:
         (proxy,) = ax.plot([], [], color=color, label=label)
@@ -89,6 +152,22 @@ def draw_cspace3_slice(
     Free cells purple, occupied yellow (the course's colours). With ``path_cells`` (an
     ``(K, 3)`` int array), the path's cells that lie in this slice are marked.
 
+    Parameters
+    ----------
+    cspace : CSpace3
+        The three-link C-space.
+    i : int
+        The slice's ``q1`` cell index, ``0 <= i < cspace.n``.
+    ax : Axes, optional
+        Where to draw; a new figure when None.
+    path_cells : array_like of int, shape (K, 3), optional
+        A path's cells (``wave_path``'s), each in the grid.
+
+    Returns
+    -------
+    list of Artist
+        The image, then the path's markers when some of its cells lie in this slice.
+
     Examples
     --------
     >>> from course_lib.arm3 import ARM3, build_cspace3
@@ -96,7 +175,15 @@ def draw_cspace3_slice(
     >>> cs = build_cspace3(ARM3, WORKSPACE, 10)
     >>> draw_cspace3_slice(cs, 9)[0].axes.get_title()
     'q1 = 90°'
+    >>> draw_cspace3_slice(cs, 36)
+    Traceback (most recent call last):
+    ...
+    ValueError: i must be an integer in [0, 35], got 36
     """
+    P._need("cspace", cspace, CSpace3)
+    n = cspace.occupied.shape[0]
+    i = integer("i", i, low=0, high=n - 1)
+    cells = None if path_cells is None else _path_cells(path_cells, cspace.occupied.shape)
     ax = _axes(ax)
     h = cspace.resolution_deg / 2
     img = ax.imshow(
@@ -109,8 +196,7 @@ def draw_cspace3_slice(
         interpolation="nearest",
     )
     artists: list[Artist] = [img]
-    if path_cells is not None:
-        cells = np.asarray(path_cells)
+    if cells is not None:
         here = cells[cells[:, 0] == i]
         if len(here):
             artists += ax.plot(
@@ -128,17 +214,54 @@ def draw_cspace3_slice(
     return artists
 
 
+def _path_cells(path_cells: ArrayLike, shape: tuple[int, ...]) -> NDArray[np.integer]:
+    """``path_cells`` as an ``(K, 3)`` integer array of cells inside a grid of ``shape``."""
+    rule = "an (K, 3) array of integer cell indices"
+    cells = np.asarray(path_cells) if not isinstance(path_cells, (str, bytes)) else None
+    if cells is None or cells.dtype.kind not in "iu":
+        raise TypeError(f"path_cells must be {rule}, got {type(path_cells).__name__}")
+    if cells.ndim != 2 or cells.shape[1] != 3:
+        raise ValueError(f"path_cells must be {rule}, got shape {cells.shape}")
+    if np.any((cells < 0) | (cells >= np.asarray(shape))):
+        raise ValueError(f"path_cells must lie inside the grid of shape {shape}")
+    return cells
+
+
 def draw_arm3(arm: Arm3, q: ArrayLike, *, ax: Axes | None = None, **style) -> list[Artist]:
     """Draw the three-link arm at one configuration or a stack of them, ``(K, 3)``.
+
+    Parameters
+    ----------
+    arm : Arm3
+        The arm.
+    q : array_like, shape (3,) or (K, 3)
+        Finite configurations ``(q1, q2, q3)``, radians.
+    ax : Axes, optional
+        Where to draw; a new figure when None.
+    **style
+        Passed to ``Axes.plot`` (``label`` to the first pose only).
+
+    Returns
+    -------
+    list of Line2D
+        One line per pose, through the base and the three joints.
 
     Examples
     --------
     >>> from course_lib.arm3 import ARM3, START3
     >>> len(draw_arm3(ARM3, START3))
     1
+    >>> draw_arm3(None, START3)
+    Traceback (most recent call last):
+    ...
+    TypeError: arm must be an Arm3, got NoneType None
     """
+    P._need("arm", arm, Arm3)
+    qs = configurations("q", q, joints=3)
+    if qs.ndim > 2:
+        raise ValueError(f"q must be one configuration (3,) or a stack (K, 3), got {qs.shape}")
     ax = _axes(ax)
-    qs = np.atleast_2d(np.asarray(q, dtype=float))
+    qs = np.atleast_2d(qs)
     p1, p2, tip = arm.forward(qs)
     base = np.broadcast_to(np.asarray(arm.base), p1.shape)
     style = {"color": "C0", "marker": "o", "markersize": 4, "linewidth": 2.5} | style
@@ -182,6 +305,16 @@ def draw_roadmap(
     (a ``Line2D``, its segments separated by NaNs): drawn in one call, however many edges
     (a collection draws its paths one by one); the path is a ``LineCollection``.
 
+    Parameters
+    ----------
+    roadmap : Roadmap
+        A two-joint roadmap (``roadmap.ndim == 2``).
+    ax : Axes, optional
+        Where to draw; a new figure when None.
+    path : array_like, shape (M, 2), optional
+        A path of finite configurations, radians; ``M = 0`` draws an empty collection (the
+        roadmap explorer keeps its artists so when no path is found).
+
     Returns
     -------
     list of Artist
@@ -196,9 +329,20 @@ def draw_roadmap(
     >>> rm = build_roadmap(collision_test(PATH_1.arm, PATH_1.workspace), 2, samples=50)
     >>> len(draw_roadmap(rm))
     2
+    >>> draw_roadmap("rm")
+    Traceback (most recent call last):
+    ...
+    TypeError: roadmap must be a Roadmap, got str 'rm'
     """
+    P._need("roadmap", roadmap, Roadmap)
     if roadmap.ndim != 2:
-        raise ValueError(f"draw_roadmap draws two-joint roadmaps, this one has {roadmap.ndim}")
+        raise ValueError(
+            f"roadmap must be a two-joint roadmap (draw_roadmap draws those), "
+            f"this one has {roadmap.ndim}"
+        )
+    p = None if path is None else configurations("path", path)
+    if p is not None and p.ndim != 2:
+        raise ValueError(f"path must be a path of configurations, shape (M, 2), got {p.shape}")
     ax = _axes(ax)
     nodes = roadmap.nodes
     e = roadmap.edges
@@ -206,8 +350,7 @@ def draw_roadmap(
     (lines,) = ax.plot(*_broken(segs), color="0.85", lw=0.6, solid_capstyle="butt", label="edges")
     (dots,) = ax.plot(*np.degrees(nodes).T, ".", color="white", markersize=3, label="nodes")
     artists: list[Artist] = [lines, dots]
-    if path is not None:
-        p = np.asarray(path, dtype=float)
+    if p is not None:
         psegs = _segments_deg(p[:-1], p[1:])
         route = LineCollection(psegs, colors="#ff4f4f", linewidths=2.2, label="path")
         ax.add_collection(route)
@@ -227,14 +370,48 @@ def draw_joint_path(
 ) -> list[Artist]:
     """Each joint angle (deg, unwrapped from the start) against the path's joint length.
 
+    Parameters
+    ----------
+    path : array_like, shape (M, k)
+        A path of finite configurations of any number of joints, radians, ``M >= 1``.
+    ax : Axes, optional
+        Where to draw; a new figure when None.
+    names : sequence of str, optional
+        One legend label per joint, default ``q1``, ``q2``, ...
+    **style
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    list of Line2D
+        One line per joint.
+
     Examples
     --------
     >>> from course_lib.arm3 import GOAL3, START3
     >>> len(draw_joint_path(np.linspace(START3, GOAL3, 5)))
     3
+    >>> draw_joint_path([[0.0, float("inf")]])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: path must be a path of finite configurations, shape (M, k) with M >= 1; it ...
     """
+    p = valid_path("path", path, joints=None)
+    if names is not None:
+        given = names
+        try:
+            names = None if isinstance(given, (str, bytes)) else list(given)
+        except TypeError:  # not iterable
+            names = None
+        if names is None or not all(isinstance(n, str) for n in names):
+            raise TypeError(
+                f"names must be a sequence of strings, one per joint, got {given!r:.80}"
+            )
+        if len(names) != p.shape[1]:
+            raise ValueError(
+                f"names must give one label per joint ({p.shape[1]}), got {len(names)}"
+            )
     ax = _axes(ax, (6.0, 3.2))
-    p = np.asarray(path, dtype=float)
     d = (np.diff(p, axis=0) + np.pi) % TWO_PI - np.pi
     s = np.concatenate([[0.0], np.cumsum(np.sqrt((d * d).sum(axis=1)))])
     angles = np.degrees(p[0] + np.concatenate([np.zeros((1, p.shape[1])), np.cumsum(d, axis=0)]))
