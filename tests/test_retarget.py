@@ -1,4 +1,4 @@
-"""One switch, proven: notebooks 04, 05, 06 and 08 re-targeted at other set-ups run clean.
+"""One switch, proven: notebooks 04 to 08 re-targeted at other set-ups run clean.
 
 Every notebook from 01 on takes its set-up from one cell at the top. This test rewrites
 that cell's assignments, as an instructor would, with two set-ups the course does not
@@ -8,10 +8,12 @@ a grader a check never raises, so a verdict "Not right yet" would go unnoticed o
 
 The two set-ups: another arm on which gradient descent reaches the goal, and another
 obstacle position on which it is trapped. Notebook 04 gets both at once, one as its set-up
-``s`` and the other as its trapped example ``trap``, then the other way round.
+``s`` and the other as its trapped example ``trap``, then the other way round; notebook
+07, whose set-up cell is a mapping ``SETUPS``, gets each as its only set-up.
 
-The eight runs take about two minutes on two cores, so the test is marked ``once``: CI
-runs it in one environment only (it proves nothing that depends on the interpreter).
+The ten runs take about two and a half minutes on two cores, so the test is marked
+``once``: CI runs it in one environment only (it proves nothing that depends on the
+interpreter).
 """
 
 from __future__ import annotations
@@ -45,8 +47,13 @@ SWITCH = {
     "04_gradient_descent": ("c03", ("s", "trap")),
     "05_local_minima": ("c03", ("s",)),
     "06_wavefront": ("c08", ("s",)),
+    "07_comparing_planners": ("c03", ("SETUPS",)),
     "08_beyond_the_grid": ("5e7a0c08", ("s",)),
 }
+
+#: Names that hold a name -> Scenario mapping, not one set-up: the new one goes in as
+#: ``{"re-targeted": <set-up>}``.
+MAPPINGS = {"SETUPS"}
 
 
 def test_the_set_ups_are_what_their_names_say():
@@ -75,7 +82,10 @@ def retarget(stem: str, setup: str) -> nbformat.NotebookNode:
     for name, chosen in zip(names, (setup, OTHER[setup])):
         pattern = re.compile(rf"^{name} = [^\n]*$", re.MULTILINE)
         assert len(pattern.findall(source)) == 1, f"{stem}: no single `{name} = ...` to switch"
-        source = pattern.sub(f"{name} = {SETUPS[chosen]}  # re-targeted", source)
+        expr = SETUPS[chosen]
+        if name in MAPPINGS:
+            expr = f'{{"re-targeted": {expr}}}'
+        source = pattern.sub(f"{name} = {expr}  # re-targeted", source)
     cell.source = "from course_lib import Arm, Circle, Workspace, scenarios\n" + source
     return nb
 
@@ -153,3 +163,24 @@ def test_notebook_05_follows_its_set_up(executed, setup):
     (first,) = [c for c in executed["05_local_minima", setup].cells if c.get("id") == "c03"]
     expected = "reached" if setup.endswith("reached") else "local_minimum"
     assert f"status='{expected}'" in text_of(first)
+
+
+@pytest.mark.parametrize("setup", SETUPS)
+def test_notebook_08s_tables_follow_its_set_up(executed, setup):
+    """08's length and roadmap tables start with the set-up ``s`` (they compared the course's
+    four named set-ups whatever ``s`` was): the re-targeted one is not a course set-up, so
+    its rows are "set-up 1", and ``PATH_1`` is gone."""
+    cells = {c.get("id"): c for c in executed["08_beyond_the_grid", setup].cells}
+    for cell_id in ("d6494dc1", "551c288a"):  # the length table, the roadmap table
+        rows = text_of(cells[cell_id]).splitlines()[1:]
+        assert rows[0].startswith("set-up 1 "), f"{cell_id}: {rows[:2]}"
+        assert not any(row.startswith("PATH_1 ") for row in rows), f"{cell_id}: {rows}"
+        assert any(row.startswith("LOCAL_MINIMUM ") for row in rows), f"{cell_id}: {rows}"
+
+
+@pytest.mark.parametrize("setup", SETUPS)
+def test_notebook_07s_check_judges_its_set_ups(executed, setup):
+    """07's better_planner check takes ``SETUPS``: the re-targeted set-up and the check's
+    two unseen ones (it judged PATH_1 and LOCAL_MINIMUM whatever ``SETUPS`` held)."""
+    (cell,) = [c for c in executed["07_comparing_planners", setup].cells if c.get("id") == "c29"]
+    assert "for all 3 set-ups" in text_of(cell), text_of(cell)
