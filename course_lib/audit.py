@@ -50,6 +50,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ._validate import instance, integer
+
 __all__ = [
     "Finding",
     "audit_source",
@@ -146,10 +148,29 @@ _BASES = {"str", "int", "float", "bool", "ndarray", "Scenario", "Arm"}
 
 @dataclass(frozen=True)
 class Finding:
-    """One suspicious line of one cell."""
+    """One suspicious line of one cell.
+
+    Attributes
+    ----------
+    line : int
+        The line of the cell, from 1 (0 when the syntax tree gives none).
+    what : str
+        What is suspicious there, a non-empty sentence.
+
+    Examples
+    --------
+    >>> print(Finding(3, "assigns to `checks`"))
+    line 3: assigns to `checks`
+    """
 
     line: int
     what: str
+
+    def __post_init__(self) -> None:
+        integer("line", self.line, low=0)
+        instance("what", self.what, str, "a str")
+        if not self.what:
+            raise ValueError("what must be a non-empty str, got ''")
 
     def __str__(self) -> str:
         return f"line {self.line}: {self.what}"

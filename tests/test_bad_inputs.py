@@ -430,6 +430,11 @@ VALID: dict[str, dict[str, Any]] = {
         "output": "",
     },
     "checks.harness:as_number": {"value": 1.0, "fname": "f", "where": "for x = 1"},
+    # (the student's value is judged, a verdict; the check author's fname, where are walked)
+    "checks.harness:plain": {"value": 1.0, "fname": "f", "where": "for x = 1"},
+    "checks.harness:as_point": {"value": (1.0, 2.0), "fname": "f", "where": "for x = 1"},
+    "checks.harness:as_bool": {"value": True, "fname": "f", "where": "for x = 1"},
+    "checks.harness:need_function": {"answer": lambda: len, "fname": "f"},
     "checks.common:line": {
         "start": (0.0, 0.0),
         "direction": (1.0, 0.0),
@@ -497,10 +502,8 @@ SKIPPED: dict[str, str] = {
     "checks.harness:strict": "takes no argument",
     "checks.harness:strict_reason": "takes no argument",
     "checks.harness:call": "calls a student's function; a bad answer is a verdict (Fail)",
-    **{
-        f"checks.harness:{name}": "judges what a student returned or passed: a verdict (Fail)"
-        for name in ("plain", "as_point", "as_bool", "need_function")
-    },
+    # (plain, as_point, as_bool, need_function judge a student's value: a verdict, never an
+    # error; their fname and where, the check author's words, are walked)
     "checks.harness:close": "compares a student's value: any value is True or False",
     **{
         f"checks.harness:{name}": "describes a student's value in a message: NaN and all"
@@ -825,6 +828,7 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
     ("weighted:weighted_costs", "occupied"): (("wrong shape",), "a grid of any shape"),
     ("weighted:weighted_path", "occupied"): (("wrong shape",), "a grid of any shape"),
     ("checks.common:wave_labels", "occupied"): (("wrong shape",), "a grid of any shape"),
+    ("checks.harness:CheckResult", "output"): (("empty",), "nothing printed: the default"),
     ("paths:joint_length", "path"): (("wrong shape",), "a path of any number of joints"),
     ("paths:shortcut", "path"): (("wrong shape",), "a path of any number of joints"),
     ("result:PlanResult", "path"): (("wrong shape",), "a path of any number of joints"),
@@ -883,29 +887,6 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
 # test_the_bad_input_walk until it is removed.
 
 KNOWN_FAILURES: dict[tuple[str, str], str] = {
-    ("audit:Finding", "line"): "None, str, bool, float, nan, empty: accepted",
-    ("audit:Finding", "what"): "None, int, bool, nan, empty: accepted",
-    ("checks.common:line", "direction"): (
-        "None, bool, wrong shape, empty: TypeError not naming it"
-        "; str: ValueError not naming it; nan, inf: accepted"
-    ),
-    ("checks.common:line", "start"): (
-        "None, bool, nan, inf: accepted; str, wrong shape, empty: ValueError not naming it"
-    ),
-    ("checks.common:line", "step"): (
-        "nan, inf, bool, wrong shape: accepted; None, str: TypeError not naming it"
-        "; empty: ValueError not naming it"
-    ),
-    ("checks.common:line", "steps"): (
-        "None, str, empty: TypeError not naming it; bool, float: accepted"
-        "; nan: ValueError not naming it"
-    ),
-    ("checks.common:wave_labels", "goal"): "None: TypeError not naming it",
-    ("checks.harness:CheckResult", "message"): "None, int, bool, nan, empty: accepted",
-    ("checks.harness:CheckResult", "name"): "None, int, bool, nan, empty: accepted",
-    ("checks.harness:CheckResult", "output"): "None, int, bool, nan, empty: accepted",
-    ("checks.harness:as_number", "fname"): "None, int, bool, nan, empty: accepted",
-    ("checks.harness:as_number", "where"): "None, int, bool, nan, empty: accepted",
     ("widgets._base:Explorer.click", "ax"): "None, str, number, nan: AttributeError",
     ("widgets._base:Explorer.click", "x"): (
         "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"

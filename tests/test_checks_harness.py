@@ -756,3 +756,74 @@ def test_one_way_to_forbid_a_call_in_either_spelling():
         Arm(1, 1).inverse(1.0, 1.0)  # the library's own use, if any, is not the student's
         reference(lambda: Arm(1, 1).forward(0.0, 0.0))()
     assert used == []
+
+
+# -- the check author's words are validated; the student's values are still verdicts ---------
+
+
+@pytest.mark.parametrize(
+    ("args", "error", "named"),
+    [
+        ((None, "passed", "Right."), TypeError, "name"),
+        (("", "passed", "Right."), ValueError, "name"),
+        (("f", "passed", 3), TypeError, "message"),
+        (("f", "passed", ""), ValueError, "message"),
+        (("f", "passed", "Right.", None), TypeError, "output"),
+        (("f", "passed", "Right.", True), TypeError, "output"),
+    ],
+)
+def test_a_check_result_refuses_words_that_are_not_a_sentence(args, error, named):
+    with pytest.raises(error, match=rf"^{named} must be"):
+        CheckResult(*args)
+
+
+def test_a_check_result_may_have_no_output():
+    assert CheckResult("f", "passed", "Right.", "").output == ""
+
+
+def test_a_check_with_a_name_that_is_not_a_str_is_refused_when_decorated():
+    with pytest.raises(TypeError, match="^name must be a str"):
+        check(3)  # type: ignore[arg-type]
+
+
+def test_a_fail_without_a_sentence_is_still_a_verdict():
+    @check("silent")
+    def check_silent(answer):
+        raise Fail()
+
+    result = check_silent(1)
+    assert result.state == "failed"
+    assert "without saying why" in result.message and "bug in course_lib" in result.message
+
+
+@pytest.mark.parametrize(
+    "judge", [harness.plain, harness.as_point, harness.as_number, harness.as_bool]
+)
+@pytest.mark.parametrize(("argument", "bad"), [("fname", None), ("where", 3), ("fname", "")])
+def test_the_judges_refuse_the_check_authors_bad_words(judge, argument, bad):
+    args = {"value": 1.0, "fname": "f", "where": "for x = 1", argument: bad}
+    with pytest.raises((TypeError, ValueError), match=rf"^{argument} must be"):
+        judge(**args)
+
+
+def test_need_function_refuses_a_bad_fname_and_judges_a_bad_answer():
+    with pytest.raises(TypeError, match="^fname must be a str"):
+        harness.need_function(len, None)  # type: ignore[arg-type]
+    with pytest.raises(Fail, match="pass your function itself"):
+        harness.need_function(3.5, "forward")
+
+
+@pytest.mark.parametrize(
+    ("judge", "value"),
+    [
+        (harness.as_number, "1"),
+        (harness.as_number, float("nan")),
+        (harness.as_number, True),
+        (harness.as_point, (1.0, float("inf"))),
+        (harness.as_point, None),
+        (harness.as_bool, 1),
+    ],
+)
+def test_a_students_bad_value_is_still_a_fail_not_an_error(judge, value):
+    with pytest.raises(Fail, match="^your f returned"):
+        judge(value, "f", "for x = 1")

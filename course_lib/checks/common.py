@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._validate import integer, number, pair
 from .harness import Fail, Target, Todo, as_number, call, check, forbidding, reference
 
 __all__ = [
@@ -215,10 +216,44 @@ MOORE: tuple[tuple[int, int], ...] = tuple(
 def line(
     start: tuple[float, float], direction: tuple[float, float], steps: int, step: float
 ) -> NDArray:
-    """``steps + 1`` points from ``start``, ``step`` apart along ``direction``."""
-    d = np.asarray(direction, dtype=float)
-    d = d / np.hypot(*d)
-    return np.asarray(start, dtype=float) + step * np.arange(steps + 1)[:, None] * d
+    """``steps + 1`` points from ``start``, ``step`` apart along ``direction``.
+
+    Parameters
+    ----------
+    start : pair of float
+        The first point, finite.
+    direction : pair of float
+        Which way the points go: finite and not ``(0, 0)`` (only its direction counts).
+    steps : int
+        How many steps, at least 0.
+    step : float
+        The distance between two points, finite and positive.
+
+    Returns
+    -------
+    ndarray, shape (steps + 1, 2)
+
+    Raises
+    ------
+    TypeError, ValueError
+        A sentence naming the argument that is not as above.
+
+    Examples
+    --------
+    >>> line((1.0, 2.0), (0, 3), 2, 0.5)
+    array([[1. , 2. ],
+           [1. , 2.5],
+           [1. , 3. ]])
+    """
+    x0 = pair("start", start)
+    dx, dy = pair("direction", direction, "a pair of finite numbers (dx, dy), not (0, 0)")
+    n = integer("steps", steps, low=0)
+    s = number("step", step, low=0.0, strict=True)
+    length = np.hypot(dx, dy)
+    if length == 0:
+        raise ValueError(f"direction must not be (0, 0), got {direction!r}")
+    d = np.array([dx, dy]) / length
+    return np.asarray(x0, dtype=float) + s * np.arange(n + 1)[:, None] * d
 
 
 def scenarios() -> Any:
@@ -234,6 +269,7 @@ def wave_labels(
     """The library's grid-level wave (:func:`course_lib.wavefront.wave_labels`)."""
     from ..wavefront import wave_labels as library_wave
 
+    # goal as given: the library's refusal of a bad goal names it (tuple(None) would not)
     return library_wave(
-        np.asarray(occupied, dtype=bool), tuple(goal), wrap=wrap, corner_cutting=corner_cutting
+        np.asarray(occupied, dtype=bool), goal, wrap=wrap, corner_cutting=corner_cutting
     )

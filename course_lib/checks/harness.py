@@ -110,6 +110,7 @@ from typing import Any, ParamSpec
 import numpy as np
 from numpy.typing import NDArray
 
+from .._validate import instance
 from ..kinematics import Arm
 from . import _worker
 from ._sandbox import (
@@ -270,6 +271,15 @@ class CheckFailed(AssertionError):
         return [f"CheckFailed: {self.result}"]
 
 
+def _text(name: str, value: Any, *, empty: bool = False) -> str:
+    """``value`` if it is a ``str`` (non-empty unless ``empty``), else an error naming
+    ``name``: the check author's words (a name, a message, an input), never a student's."""
+    instance(name, value, str, "a str")
+    if not value and not empty:
+        raise ValueError(f"{name} must be a non-empty str, got ''")
+    return value
+
+
 @dataclass(frozen=True)
 class CheckResult:
     """The verdict of one check.
@@ -300,6 +310,9 @@ class CheckResult:
     output: str = ""
 
     def __post_init__(self) -> None:
+        _text("name", self.name)
+        _text("message", self.message)
+        _text("output", self.output, empty=True)
         if self.state not in _LABELS:
             raise ValueError(f"state must be one of {sorted(_LABELS)}, got {self.state!r}")
 
@@ -821,6 +834,7 @@ def need_function(answer: Any, fname: str) -> None:
     ...
     course_lib.checks.harness.Fail: pass your function itself, ... not its result; got 3.5.
     """
+    _text("fname", fname)
     if not callable(answer):
         raise Fail(
             f"pass your function itself, `check_{fname}({fname})`, not its result; "
@@ -883,6 +897,10 @@ def plain(value: Any, fname: str, where: str, what: str = "a value", *, _depth: 
     ...     print(str(exc)[:72])
     your reachable returned a Liar for (1, 2), an object of a class of its o
     """
+    if _depth == 0:
+        _text("fname", fname)
+        _text("where", where)
+        _text("what", what)
     kind = type(value)  # type() cannot be lied to, unlike isinstance and __class__
     if kind in _PLAIN:
         return value
@@ -973,6 +991,9 @@ def as_number(value: Any, fname: str, where: str, what: str = "a number") -> flo
     ...     print(exc)
     your length returned None for the path; expected a number. Did you forget `return`?
     """
+    _text("fname", fname)
+    _text("where", where)
+    _text("what", what)
     if value is None:  # np.asarray(None, dtype=float) is nan: say what happened instead
         raise Fail(f"your {fname} returned None {where}; expected {what}." + returned_none(None))
     value = plain(value, fname, where, what)
@@ -1046,6 +1067,8 @@ def check(
     >>> inspect.signature(check_double).return_annotation.__name__
     'CheckResult'
     """
+
+    _text("name", name)
 
     def decorate(body: Callable[_P, str]) -> Callable[_P, CheckResult]:
         mode = _mode  # taken when the check is made (on import), not when it runs
@@ -1137,7 +1160,10 @@ def _run(name: str, body: Callable[..., str], args: Any, kwargs: Any, state: _St
             "one again.",
         )
     except Fail as exc:
-        text = str(exc)
+        text = str(exc) or (  # a Fail() without a sentence: still a verdict, never an error
+            "the check failed without saying why. This is a bug in course_lib, not "
+            "necessarily in your answer; please tell your instructor."
+        )
         return CheckResult(name, "failed", text[:1].upper() + text[1:])
     except Exception as exc:
         slip = _student_value(exc, state)

@@ -270,3 +270,35 @@ def test_matching_slip_names_only_a_slip_that_explains_every_answer():
     assert common.matching_slip(answers, slips) == " doubled"
     assert common.matching_slip(answers + [(4, 5)], slips) == ""
     assert common.matching_slip([], slips) == " plus one"  # vacuous: callers pass answers
+
+
+def test_line_gives_points_step_apart_along_the_direction():
+    pts = common.line((1.0, 2.0), (3, 4), 2, 0.5)  # (3, 4) / 5: steps of (0.3, 0.4)
+    np.testing.assert_allclose(pts, [[1.0, 2.0], [1.3, 2.4], [1.6, 2.8]])
+    assert common.line((0.0, 0.0), (0, -2), 0, 1.0).tolist() == [[0.0, 0.0]]
+
+
+@pytest.mark.parametrize(
+    ("args", "error", "named"),
+    [
+        (((math.nan, 0.0), (1, 0), 3, 0.1), ValueError, "start"),
+        ((None, (1, 0), 3, 0.1), TypeError, "start"),
+        (((0.0, 0.0), (0, 0), 3, 0.1), ValueError, "direction"),
+        (((0.0, 0.0), (math.inf, 0), 3, 0.1), ValueError, "direction"),
+        (((0.0, 0.0), (1, 0), True, 0.1), TypeError, "steps"),
+        (((0.0, 0.0), (1, 0), 2.5, 0.1), TypeError, "steps"),
+        (((0.0, 0.0), (1, 0), -1, 0.1), ValueError, "steps"),
+        (((0.0, 0.0), (1, 0), 3, math.nan), ValueError, "step"),
+        (((0.0, 0.0), (1, 0), 3, 0.0), ValueError, "step"),
+        (((0.0, 0.0), (1, 0), 3, True), TypeError, "step"),
+    ],
+)
+def test_line_refuses_bad_input_naming_the_argument(args, error, named):
+    with pytest.raises(error, match=rf"^{named}\b"):
+        common.line(*args)
+
+
+def test_wave_labels_refuses_a_missing_goal_naming_it():
+    with pytest.raises(TypeError, match=r"^goal must be"):
+        common.wave_labels(np.zeros((3, 3), dtype=bool), None)  # type: ignore[arg-type]
+    assert common.wave_labels(np.zeros((1, 2), dtype=bool), [0, 1]).tolist() == [[3, 2]]
