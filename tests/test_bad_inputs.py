@@ -435,6 +435,12 @@ VALID: dict[str, dict[str, Any]] = {
     "checks.harness:as_point": {"value": (1.0, 2.0), "fname": "f", "where": "for x = 1"},
     "checks.harness:as_bool": {"value": True, "fname": "f", "where": "for x = 1"},
     "checks.harness:need_function": {"answer": lambda: len, "fname": "f"},
+    # (call and run judge the student's fn, a verdict; the check author's fname, where walked)
+    **{
+        key: {"fn": lambda: lambda: 1.0, "fname": "f", "where": "for x = 1"}
+        for key in ("checks.harness:call", "checks.common:run")
+    },
+    **{key: {"fn": lambda: len} for key in ("checks.harness:reference", "checks.common:reference")},
     "checks.common:line": {
         "start": (0.0, 0.0),
         "direction": (1.0, 0.0),
@@ -487,11 +493,8 @@ SKIPPED: dict[str, str] = {
     "scenarios:Scenario.with_": "takes **changes: Scenario's own fields, walked there",
     "checks.harness:CheckResult.assert_passed": "takes no argument",
     "checks.harness:check": "a decorator factory; tested in test_checks_harness.py",
-    "checks.common:run": "calls a student's function; a bad answer is a verdict (Fail)",
     "checks.common:forbidding": "a context manager over a student's globals",
-    "checks.common:reference": "wraps a reference function for the spies",
     "checks.harness:forbidding": "a context manager over a student's globals",
-    "checks.harness:reference": "wraps a reference function for the spies",
     "checks.common:helper_note": "judges a student's helper: a verdict, not an error",
     "checks.common:with_note": "joins two verdict functions",
     "checks.common:matching_slip": "matches a student's answers to slips: a verdict",
@@ -501,7 +504,6 @@ SKIPPED: dict[str, str] = {
     # each judges or describes a student's value (a verdict, never an error) or takes nothing
     "checks.harness:strict": "takes no argument",
     "checks.harness:strict_reason": "takes no argument",
-    "checks.harness:call": "calls a student's function; a bad answer is a verdict (Fail)",
     # (plain, as_point, as_bool, need_function judge a student's value: a verdict, never an
     # error; their fname and where, the check author's words, are walked)
     "checks.harness:close": "compares a student's value: any value is True or False",
@@ -829,6 +831,10 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
     ("weighted:weighted_path", "occupied"): (("wrong shape",), "a grid of any shape"),
     ("checks.common:wave_labels", "occupied"): (("wrong shape",), "a grid of any shape"),
     ("checks.harness:CheckResult", "output"): (("empty",), "nothing printed: the default"),
+    **{
+        (key, "fn"): (("None", "str", "number"), "the student's: not a function is a Fail")
+        for key in ("checks.harness:call", "checks.common:run")
+    },
     ("paths:joint_length", "path"): (("wrong shape",), "a path of any number of joints"),
     ("paths:shortcut", "path"): (("wrong shape",), "a path of any number of joints"),
     ("result:PlanResult", "path"): (("wrong shape",), "a path of any number of joints"),
@@ -886,38 +892,7 @@ NOT_BAD: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {
 # Regenerate with `python tests/test_bad_inputs.py`; an entry that starts to hold fails
 # test_the_bad_input_walk until it is removed.
 
-KNOWN_FAILURES: dict[tuple[str, str], str] = {
-    ("widgets._base:Explorer.click", "ax"): "None, str, number, nan: AttributeError",
-    ("widgets._base:Explorer.click", "x"): (
-        "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"
-    ),
-    ("widgets._base:Explorer.click", "y"): (
-        "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"
-    ),
-    ("widgets._base:Explorer.invalidate", "frame"): "str, None, int, nan: accepted",
-    ("widgets._base:Explorer.press", "kind"): "None, int, bool, nan, empty: accepted",
-    ("widgets._base:Explorer.press", "px"): (
-        "nan, inf, bool: accepted; None, str, wrong shape, empty: TypeError not naming it"
-    ),
-    ("widgets._base:Explorer.press", "py"): (
-        "nan, inf, bool: accepted; None, str, wrong shape, empty: TypeError not naming it"
-    ),
-    ("widgets._base:Explorer.value", "name"): "None, int, bool, nan, empty: KeyError",
-    ("widgets._base:data_to_pixel", "ax"): "None, str, number, nan: AttributeError",
-    ("widgets._base:data_to_pixel", "x"): (
-        "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"
-    ),
-    ("widgets._base:data_to_pixel", "y"): (
-        "nan, inf, None, str, bool: accepted; wrong shape, empty: ValueError not naming it"
-    ),
-    ("widgets._base:pixel_to_data", "fig"): "None, str, number, nan: AttributeError",
-    ("widgets._base:pixel_to_data", "px"): (
-        "nan, inf, bool: accepted; None, str, wrong shape, empty: TypeError not naming it"
-    ),
-    ("widgets._base:pixel_to_data", "py"): (
-        "nan, inf, bool: accepted; None, str, wrong shape, empty: TypeError not naming it"
-    ),
-}
+KNOWN_FAILURES: dict[tuple[str, str], str] = {}
 
 
 def known_labels(entry: str) -> set[str]:

@@ -13,6 +13,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from ipywidgets import FloatSlider as W_FloatSlider  # noqa: E402
 from matplotlib import colors  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 
 from course_lib import Arm, Circle, build_cspace, scenarios, widgets  # noqa: E402
 from course_lib import plotting as P  # noqa: E402
@@ -1040,6 +1041,81 @@ def test_a_builder_refuses_an_argument_of_the_wrong_type_naming_it(build):
     if build is widgets.arm_explorer:
         with pytest.raises(TypeError, match="workspace"):
             build(workspace="x")
+
+
+_OTHER_AXES = Figure().add_subplot()  # an axes of another figure
+_NAN, _INF = float("nan"), float("inf")
+
+
+@pytest.mark.parametrize(
+    ("act", "error", "words"),
+    [
+        (lambda w: w.press(None, 1.0, 1.0), TypeError, "kind must be one of"),
+        (lambda w: w.press("click", 1.0, 1.0), ValueError, "kind must be one of"),
+        (lambda w: w.press("down", _NAN, 1.0), ValueError, "px must be a finite number"),
+        (lambda w: w.press("down", 1.0, _INF), ValueError, "py must be a finite number"),
+        (lambda w: w.press("down", True, 1.0), TypeError, "px must be a finite number"),
+        (lambda w: w.press("down", 1.0, None), TypeError, "py must be a finite number"),
+        (lambda w: w.click(None, 30.0, 40.0), TypeError, "ax must be an Axes"),
+        (lambda w: w.click("ax", 30.0, 40.0), TypeError, "ax must be an Axes"),
+        (lambda w: w.click(_OTHER_AXES, 30.0, 40.0), ValueError, "ax must be one of this"),
+        (lambda w: w.click(w.ax, _NAN, 40.0), ValueError, "x must be a finite number"),
+        (lambda w: w.click(w.ax, 30.0, _INF), ValueError, "y must be a finite number"),
+        (lambda w: w.click(w.ax, 30.0, None), TypeError, "y must be a finite number"),
+        (lambda w: w.click(w.ax, False, 40.0), TypeError, "x must be a finite number"),
+        (lambda w: w.drag(w.ax, [(30.0, 40.0), (_NAN, 40.0)]), ValueError, "x must be a finite"),
+        (lambda w: w.drag(None, [(30.0, 40.0)]), TypeError, "ax must be an Axes"),
+        (lambda w: w.value(None), TypeError, "name must be one of .alpha_deg."),
+        (lambda w: w.value(3), TypeError, "name must be one of .alpha_deg."),
+        (lambda w: w.value("gamma_deg"), ValueError, "name must be one of .alpha_deg."),
+        (lambda w: w.invalidate(frame="no"), TypeError, "frame must be True or False"),
+        (lambda w: w.invalidate(frame=None), TypeError, "frame must be True or False"),
+    ],
+)
+def test_pointer_calls_from_code_refuse_bad_arguments_and_change_nothing(act, error, words):
+    """Issue 24: press, click, drag, value and invalidate took NaN, None, bools and strings
+    (or raised AttributeError, KeyError); a call from code now names its bad argument."""
+    w = widgets.arm_explorer()
+    before = {name: c.value for name, c in w.controls.items()}
+    message, image = w.message, bytes(w.out.value)
+    with pytest.raises(error, match=words):
+        act(w)
+    assert {name: c.value for name, c in w.controls.items()} == before
+    assert (w.message, bytes(w.out.value)) == (message, image) and w.ok
+
+
+def test_data_and_pixel_mapping_refuse_bad_arguments_naming_them():
+    w = widgets.arm_explorer()
+    px, py = widgets.data_to_pixel(w.ax, 30.0, 40.0)
+    for bad, error, words in [
+        (lambda: widgets.data_to_pixel(None, 30.0, 40.0), TypeError, "ax must be an Axes"),
+        (lambda: widgets.data_to_pixel(w.ax, _NAN, 40.0), ValueError, "x must be a finite"),
+        (lambda: widgets.data_to_pixel(w.ax, 30.0, "40"), TypeError, "y must be a finite"),
+        (lambda: widgets.data_to_pixel(w.ax, [30.0, 1.0], 40.0), TypeError, "x must be a fin"),
+        (lambda: widgets.pixel_to_data(None, px, py), TypeError, "fig must be a Figure"),
+        (lambda: widgets.pixel_to_data(w.ax, px, py), TypeError, "fig must be a Figure"),
+        (lambda: widgets.pixel_to_data(w.fig, _INF, py), ValueError, "px must be a finite"),
+        (lambda: widgets.pixel_to_data(w.fig, px, True), TypeError, "py must be a finite"),
+        (lambda: widgets.pixel_to_data(w.fig, px, py, axes=[None]), TypeError, r"axes\[0\]"),
+    ]:
+        with pytest.raises(error, match=words):
+            bad()
+    ax, x, y = widgets.pixel_to_data(w.fig, px, py)  # the valid round trip is untouched
+    assert ax is w.ax and (x, y) == pytest.approx((30.0, 40.0))
+    assert widgets.pixel_to_data(w.fig, px, py, axes=[]) is None
+
+
+def test_a_page_event_with_a_nan_position_is_outside_every_axes_never_an_error():
+    """The page's events go round press's checks: a NaN position (a browser's oddity) is
+    "outside", as before; the explorer answers, nothing is raised."""
+    w = widgets.arm_explorer()
+    seen = []
+    w.on_pointer = lambda kind, ax, x, y: seen.append((kind, ax, x, y))
+    w._pointer({"type": "mousedown", "dataX": float("nan"), "dataY": 10.0})
+    w._pointer({"type": "mouseup", "dataX": "nan", "dataY": 10.0})
+    assert [(k, ax) for k, ax, _, _ in seen] == [("down", None), ("up", None)]
+    assert all(np.isnan(x) and np.isnan(y) for _, _, x, y in seen)
+    assert w.ok
 
 
 # ------------------------------------------------- keyboard alone, and the status in words

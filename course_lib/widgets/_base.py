@@ -19,7 +19,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .. import scenarios
-from .._validate import choice, flag, instance
+from .._validate import choice, flag, instance, number
 from ._compositor import IMAGE_FORMAT, Compositor
 
 #: Figure resolution of the explorers (dots per inch); lower renders faster.
@@ -130,6 +130,14 @@ def pixel_to_data(
     (Axes, float, float) or None
         The axes and the data coordinates, or None outside every candidate.
 
+    Raises
+    ------
+    TypeError
+        For a ``fig`` that is not a Figure, an ``axes`` entry that is not an Axes, or a
+        pixel coordinate that is not a number (None, a string, a bool).
+    ValueError
+        For a pixel coordinate that is NaN or infinite.
+
     Examples
     --------
     >>> fig = Figure(figsize=(2, 2), dpi=100)
@@ -140,7 +148,23 @@ def pixel_to_data(
     >>> _, x, y = pixel_to_data(fig, 0, 0)  # the top-left corner
     >>> round(x, 6), round(y, 6)
     (0.0, 10.0)
+    >>> pixel_to_data(fig, float("nan"), 0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: px must be a finite number (pixels from the image's left edge), got nan
     """
+    instance("fig", fig, Figure)
+    px = number("px", px, unit="pixels from the image's left edge")
+    py = number("py", py, unit="pixels from the image's top edge")
+    if axes is not None:
+        axes = [instance(f"axes[{k}]", a, Axes) for k, a in enumerate(axes)]
+    return _hit(fig, px, py, axes)
+
+
+def _hit(
+    fig: Figure, px: float, py: float, axes: Sequence[Axes] | None = None
+) -> tuple[Axes, float, float] | None:
+    """:func:`pixel_to_data` without its checks: the page's events, NaN there outside."""
     if not (math.isfinite(px) and math.isfinite(py)):
         return None
     height = fig.bbox.height
@@ -163,7 +187,13 @@ def data_to_pixel(ax: Axes, x: float, y: float) -> tuple[float, float]:
     >>> ax = fig.add_axes((0, 0, 1, 1), xlim=(0, 10), ylim=(0, 10))
     >>> [round(v, 6) for v in data_to_pixel(ax, 10, 0)]
     [200.0, 200.0]
+    >>> data_to_pixel(ax, None, 0)
+    Traceback (most recent call last):
+    ...
+    TypeError: x must be a finite number, got NoneType None
     """
+    instance("ax", ax, Axes)
+    x, y = number("x", x), number("y", y)
     dx, dy = ax.transData.transform((x, y))
     return float(dx), float(ax.figure.bbox.height - dy)
 
@@ -260,9 +290,22 @@ class Explorer(W.VBox):
                 self._pending = False
                 self.update()
 
-    def value(self, name: str):
-        """The current value of control ``name``."""
-        return self.controls[name].value
+    def value(self, name: str) -> object:
+        """The current value of control ``name``.
+
+        A name that is not a string is a ``TypeError``, a string that names no control of
+        this explorer a ``ValueError``; both say the controls there are.
+
+        Examples
+        --------
+        >>> from course_lib.widgets import arm_explorer
+        >>> arm_explorer().value("beta_deg") >= 0
+        True
+        """
+        c = self.controls.get(name) if isinstance(name, str) else None
+        if c is None:
+            choice("name", name, self.controls)  # the error, naming the controls
+        return c.value
 
     def set_values(self, **values: object) -> None:
         """Set controls by name, updating once.
@@ -360,7 +403,7 @@ class Explorer(W.VBox):
             px, py = float(event["dataX"]), float(event["dataY"])
         except (KeyError, TypeError, ValueError):
             return
-        self.press(kind, px, py)
+        self._press(kind, px, py)
 
     def _stale(self, event: dict) -> bool:
         """Whether this event queued in the kernel behind others (from its page timestamp:
@@ -376,9 +419,32 @@ class Explorer(W.VBox):
 
     def press(self, kind: str, px: float, py: float) -> None:
         """Handle a pointer event at image pixel ``(px, py)``: ``kind`` is ``"down"``,
-        ``"move"`` (button held) or ``"up"``. Never raises: a failure goes to the status line.
+        ``"move"`` (button held) or ``"up"``.
+
+        This is a call from code, so a mistake in the call itself is an exception naming
+        the argument, raised before anything changes: a ``kind`` that is not one of the
+        three, or a coordinate that is not a finite number (``TypeError`` for a wrong
+        type, ``ValueError`` for a wrong value). Handling the event never raises: a
+        failure goes to the status line.
+
+        Examples
+        --------
+        >>> from course_lib.widgets import arm_explorer
+        >>> w = arm_explorer()
+        >>> w.press("down", 1.0, 1.0)  # the figure's corner: outside every axes
+        >>> w.press("click", 1.0, 1.0)
+        Traceback (most recent call last):
+        ...
+        ValueError: kind must be one of "down", "move", "up", got 'click'
         """
-        hit = pixel_to_data(self.fig, px, py)
+        choice("kind", kind, ("down", "move", "up"))
+        px = number("px", px, unit="pixels from the image's left edge")
+        py = number("py", py, unit="pixels from the image's top edge")
+        self._press(kind, px, py)
+
+    def _press(self, kind: str, px: float, py: float) -> None:
+        """:meth:`press` without its checks (the page's events; NaN there is outside)."""
+        hit = _hit(self.fig, px, py)
         try:
             if hit is None:
                 self.on_pointer(kind, None, math.nan, math.nan)
@@ -393,7 +459,21 @@ class Explorer(W.VBox):
         outside every axes). ``kind`` is ``"down"``, ``"move"`` or ``"up"``."""
 
     def click(self, ax: Axes, x: float, y: float) -> None:
-        """A click at data point ``(x, y)`` of ``ax``, as from the page (for tests, scripts)."""
+        """A click at data point ``(x, y)`` of ``ax``, as from the page (for tests, scripts).
+
+        ``ax`` must be one of this explorer's axes (``fig.axes``) and ``x``, ``y`` finite
+        numbers: otherwise a ``TypeError`` or ``ValueError`` naming the argument.
+
+        Examples
+        --------
+        >>> from course_lib.widgets import arm_explorer
+        >>> w = arm_explorer()
+        >>> w.click(w.ax, float("inf"), 40.0)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: x must be a finite number, got inf
+        """
+        self._own_axes(ax)
         px, py = data_to_pixel(ax, x, y)
         self._pointer({"type": "mousedown", "dataX": px, "dataY": py})
         self._pointer({"type": "mouseup", "dataX": px, "dataY": py})
@@ -401,12 +481,20 @@ class Explorer(W.VBox):
     def drag(self, ax: Axes, points: Sequence[tuple[float, float]]) -> None:
         """Press at the first data point of ``ax``, move through the others, release at the
         last one, as from the page."""
+        self._own_axes(ax)
         pixels = [data_to_pixel(ax, x, y) for x, y in points]
         types = ["mousedown"] + ["mousemove"] * (len(pixels) - 1)
         for t, (px, py) in zip(types, pixels, strict=True):
             self._pointer({"type": t, "dataX": px, "dataY": py})
         px, py = pixels[-1]
         self._pointer({"type": "mouseup", "dataX": px, "dataY": py})
+
+    def _own_axes(self, ax: object) -> Axes:
+        """``ax`` when it is an Axes of this explorer's figure, else the error naming it."""
+        instance("ax", ax, Axes)
+        if ax not in self.fig.axes:
+            raise ValueError("ax must be one of this explorer's axes (its fig.axes)")
+        return ax
 
     # ------------------------------------------------------------ drawing
     # what is drawn, and when, is the compositor's (see ._compositor); these name its steps
@@ -429,8 +517,10 @@ class Explorer(W.VBox):
 
     def invalidate(self, *, frame: bool = False) -> None:
         """Say that a layer changed (or, with ``frame=True``, anything else: axis limits,
-        ticks, titles): the next render draws the layers (or everything) again."""
-        self.compositor.invalidate(frame=frame)
+        ticks, titles): the next render draws the layers (or everything) again.
+
+        ``frame`` must be True or False (a string such as ``"no"`` is a ``TypeError``)."""
+        self.compositor.invalidate(frame=flag("frame", frame))
 
     def draw(self) -> None:
         """Redraw the figure on its Agg canvas, from the compositor's caches where they are
