@@ -34,6 +34,7 @@ __all__ = [
     "configurations",
     "path",
     "finite_array",
+    "finite_or_inf_array",
     "check_memory",
     "MemoryBudgetError",
     "set_memory_budget",
@@ -300,6 +301,26 @@ def finite_array(name: str, value: Any, what: str = "finite numbers") -> NDArray
     """
     arr = _float_array(name, value, what)
     _finite(name, arr, what, value)
+    return arr
+
+
+def finite_or_inf_array(name: str, value: Any, what: str) -> NDArray[np.float64]:
+    """``value`` as a fresh float array of any shape: finite numbers or ``+inf``.
+
+    ``+inf`` marks cells that carry no value (an obstacle's potential, a cell the wave never
+    reached); NaN and ``-inf`` are refused like any other non-finite entry.
+
+    Examples
+    --------
+    >>> finite_or_inf_array("potential", [1, float("inf")], "numbers or +inf").tolist()
+    [1.0, inf]
+    >>> finite_or_inf_array("potential", [float("nan")], "numbers or +inf")
+    Traceback (most recent call last):
+    ...
+    ValueError: potential must be numbers or +inf; it holds nan (NaN or an infinity), got [nan]
+    """
+    arr = _float_array(name, value, what)
+    _finite(name, np.where(arr == np.inf, 0.0, arr), what, value)
     return arr
 
 

@@ -11,7 +11,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from numpy.typing import ArrayLike, NDArray
 
-from .._validate import finite_array, number
+from .._validate import finite_or_inf_array, number
 from ..cspace import CSpace
 from ._style import (
     ALPHA_LABEL,
@@ -29,15 +29,7 @@ __all__ = ["clip_potential", "draw_field"]
 def _potential(potential: ArrayLike) -> NDArray[np.float64]:
     """``potential`` as a float array: numbers, ``+inf`` allowed (obstacle cells), no NaN."""
     rule = "potential values: finite numbers, or +inf on obstacle cells"
-    try:
-        raw = np.asarray(potential)
-    except (TypeError, ValueError):  # ragged nesting: finite_array says so, naming it
-        raw = None
-    if raw is not None and raw.dtype.kind == "f":
-        finite_array("potential", np.where(raw == np.inf, 0.0, raw), rule)
-    else:
-        finite_array("potential", potential, rule)
-    z = np.asarray(potential, dtype=float)
+    z = finite_or_inf_array("potential", potential, rule)
     if z.size == 0:
         raise ValueError(f"potential must be {rule}, not empty (shape {z.shape})")
     return z

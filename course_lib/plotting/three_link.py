@@ -17,7 +17,7 @@ from matplotlib.collections import LineCollection
 from numpy.typing import ArrayLike, NDArray
 
 from .._constants import TWO_PI
-from .._validate import configurations, finite_array, integer, number
+from .._validate import configurations, finite_array, finite_or_inf_array, integer, number
 from .._validate import path as valid_path
 from ..arm3 import Arm3, CSpace3
 from ..roadmap import Roadmap
@@ -45,15 +45,7 @@ def _axes(ax: Axes | None, figsize: tuple[float, float] = (5.0, 4.5)) -> Axes:
 def _wave_values(values: ArrayLike) -> NDArray[np.float64]:
     """``values`` as a float grid of at least 2 x 2: numbers, ``+inf`` allowed (no wave)."""
     rule = "a 2-D grid (at least 2 x 2) of wave values: numbers, or +inf where there is none"
-    try:
-        raw = np.asarray(values)
-    except (TypeError, ValueError):  # ragged nesting: finite_array says so, naming it
-        raw = None
-    if raw is not None and raw.dtype.kind == "f":
-        finite_array("values", np.where(raw == np.inf, 0.0, raw), rule)
-    else:
-        finite_array("values", values, rule)
-    v = np.asarray(values, dtype=float)
+    v = finite_or_inf_array("values", values, rule)
     if v.ndim != 2 or min(v.shape) < 2:
         raise ValueError(f"values must be {rule}, got shape {v.shape}")
     return v
