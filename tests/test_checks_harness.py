@@ -827,3 +827,18 @@ def test_need_function_refuses_a_bad_fname_and_judges_a_bad_answer():
 def test_a_students_bad_value_is_still_a_fail_not_an_error(judge, value):
     with pytest.raises(Fail, match="^your f returned"):
         judge(value, "f", "for x = 1")
+
+
+@pytest.mark.parametrize(("argument", "bad"), [("fname", None), ("where", ""), ("where", 1.0)])
+def test_call_refuses_the_check_authors_bad_words_but_judges_the_students_fn(argument, bad):
+    args = {"fname": "f", "where": "for x = 1", argument: bad}
+    with pytest.raises((TypeError, ValueError), match=rf"^{argument} must be"):
+        call(lambda: 1.0, args["fname"], args["where"])
+    with pytest.raises(Fail, match="^your f raised TypeError"):
+        call(None, "f", "for x = 1")  # the student passed no function: a verdict
+
+
+def test_reference_refuses_what_is_not_a_function():
+    with pytest.raises(TypeError, match="^fn must be a function"):
+        harness.reference(None)  # type: ignore[arg-type]
+    assert harness.reference(len)("abc") == 3

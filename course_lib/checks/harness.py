@@ -110,7 +110,7 @@ from typing import Any, ParamSpec
 import numpy as np
 from numpy.typing import NDArray
 
-from .._validate import instance
+from .._validate import function, instance
 from ..kinematics import Arm
 from . import _worker
 from ._sandbox import (
@@ -513,6 +513,7 @@ def reference(fn: Callable[..., Any]) -> Callable[..., Any]:
     >>> used
     []
     """
+    function("fn", fn, "a function (the course's reference)")
 
     @functools.wraps(fn)
     def exempt(*args: Any, **kwargs: Any) -> Any:
@@ -581,6 +582,8 @@ def call(
     ...     print(exc)
     your f raised SystemExit: 1 when called; return a value instead of ending the program.
     """
+    _text("fname", fname)
+    _text("where", where)
     lent = {
         name: reference(ref) if callable(ref) and not hasattr(ref, "course_reference") else ref
         for name, ref in (helpers or {}).items()
