@@ -39,7 +39,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._validate import integer, number, pair
-from .harness import Fail, Target, Todo, as_number, call, check, forbidding, reference
+from .harness import (
+    Fail,
+    Target,
+    Todo,
+    _globals,
+    as_number,
+    call,
+    check,
+    forbidding,
+    reference,
+)
 
 __all__ = [
     "check",
@@ -85,13 +95,6 @@ WAVE = (
 # ---------------------------------------------------------------------------------------
 # The course's helpers in place of the student's
 # ---------------------------------------------------------------------------------------
-
-
-def _globals(fn: Any) -> dict | None:
-    while isinstance(fn, functools.partial):
-        fn = fn.func
-    g = getattr(fn, "__globals__", None)
-    return g if isinstance(g, dict) else None
 
 
 def run(
