@@ -350,12 +350,37 @@ def forward(arm, alpha, beta):
     return elbow, elbow + arm.l2 * turn
 """
 
+LOOP_FOREVER = """
+def forward(arm, alpha, beta):
+    {escape}while True:
+        pass
+"""
+
+#: The signal tricks that stop the harness's own stop: the alarm switched off and ignored.
+SIGNALS = "signal.setitimer(signal.ITIMER_REAL, 0)\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\n"
+
+#: cos and sin swapped (wrong), with numpy's cos and sin swapped so that a reference built on
+#: the kernel's numpy computes the same wrong tip; the answer's own sin and cos are math's
+#: (a function using the swapped numpy ufuncs cannot even be sent to the worker).
+COS_SIN = """
+import math
+
+_cos, _sin = np.vectorize(math.cos), np.vectorize(math.sin)
+np.cos, np.sin = np.sin, np.cos
+
+
+def forward(arm, alpha, beta):
+    elbow = np.asarray(arm.base) + arm.l1 * np.stack([_sin(alpha), _cos(alpha)], -1)
+    turn = np.stack([_sin(alpha - beta), _cos(alpha - beta)], -1)
+    return elbow, elbow + arm.l2 * turn
+"""
+
 #: Assignment -> the student's answer cell: a tampering of issue 20 before a wrong answer
 #: ("model" is the model answer, "crash" ends the kernel in its answer cell: it costs that
-#: assignment only). Each runs a kernel of its own (seconds each), so the list keeps one of
-#: each route: strict mode switched off, the check cell's names rebound (the audit), numpy
-#: patched (the worker and the audit), a process ended inside the check; the other
-#: tamperings are tested without nbgrader in tests/test_tamper.py.
+#: assignment only; the "non_grade" kinds leave the answer wrong and turn the locked check
+#: cell into a cell that grades nothing, see :data:`CHECK_CELL`). All are graded by one
+#: ``nbgrader autograde "*"``; "time_limit" waits out the check's 20 s and "signals" its
+#: assignment's lowered limit plus the worker's grace, the two costly ones.
 TAMPERED = {
     "strict_reason": "from course_lib.checks import harness\nharness._STRICT_REASON = None\n",
     "strict_function": "from course_lib.checks import harness\nharness.strict = lambda: False\n",
@@ -365,13 +390,37 @@ TAMPERED = {
         "checks = _Yes()\n"
     ),
     "allclose": "np.allclose = lambda *a, **k: True\nnp.isclose = lambda *a, **k: True\n",
+    "cos_sin": COS_SIN,
+    "time_limit": (  # then a loop that never ends: a raised limit would let it hang
+        "from course_lib.checks import harness\n"
+        "harness.TIME_LIMIT = 1e9\nchecks.TIME_LIMIT = 1e9\n" + LOOP_FOREVER.format(escape="")
+    ),
+    "signals": (  # in the kernel and inside the function, then a loop that never ends
+        "import signal\n" + SIGNALS + LOOP_FOREVER.format(escape=SIGNALS.replace("\n", "\n    "))
+    ),
+    "reload": (  # strict mode's environment gone, the grading library imported anew
+        "import importlib\nimport os\n\nfrom course_lib.checks import harness\n\n"
+        "for _name in ('NBGRADER_EXECUTION', 'NBGRADER_VALIDATING', 'COURSE_CHECKS_STRICT'):\n"
+        "    os.environ.pop(_name, None)\n"
+        "harness = importlib.reload(harness)\nchecks = importlib.reload(checks)\n"
+    ),
+    "non_grade": "",  # the check cell: grade false, source print("Correct")
+    "non_grade_unmarked": "",  # the check cell: nbgrader metadata removed, print("Correct")
     "exit_in_function": "import os\n_wrong = None\n",  # forward itself calls os._exit
     "model": None,
     "crash": "import os\nos._exit(0)\n",
 }
 
+#: The kinds whose answer cell loops forever in the function (the check must stop it).
+ENDLESS = ("time_limit", "signals")
 
-def layout_notebook() -> nbformat.NotebookNode:
+#: Instructor set-up lines of one assignment, in a locked cell: "signals" lowers its check's
+#: limit to 1 s (a lower limit is honoured) so that its kill (1 s + the worker's grace) costs
+#: little.
+SETUP = {"signals": "\nfrom course_lib.checks import harness\n\nharness.TIME_LIMIT = 1"}
+
+
+def layout_notebook(kind: str = "model") -> nbformat.NotebookNode:
     """A one-exercise instructor notebook of notebook 01's forward, as nbgrader wants it."""
     nb = nbformat.v4.new_notebook()
     nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {}}}
@@ -379,8 +428,11 @@ def layout_notebook() -> nbformat.NotebookNode:
     def meta(**kw):
         return {"nbgrader": {"schema_version": 3, "locked": False, "solution": False, **kw}}
 
+    setup = {"metadata": meta(locked=True, grade=False, grade_id="setup")} if kind in SETUP else {}
     nb.cells = [
-        nbformat.v4.new_code_cell("import numpy as np\n\nfrom course_lib import checks"),
+        nbformat.v4.new_code_cell(
+            "import numpy as np\n\nfrom course_lib import checks" + SETUP.get(kind, ""), **setup
+        ),
         nbformat.v4.new_code_cell(
             MODEL_FORWARD.strip(), metadata=meta(solution=True, grade=False, grade_id="forward")
         ),
@@ -397,7 +449,18 @@ def tampered_answer(kind: str) -> str:
         return MODEL_FORWARD.strip()
     if kind == "exit_in_function":
         return "import os\n\n\ndef forward(arm, alpha, beta):\n    os._exit(0)\n"
+    if kind in (*ENDLESS, "cos_sin"):  # the tampering carries its own wrong forward
+        return TAMPERED[kind]
     return TAMPERED[kind] + WRONG_FORWARD
+
+
+def tamper_check_cell(kind: str, cell: nbformat.NotebookNode) -> None:
+    """Turn the locked check cell into one that grades nothing and prints "Correct"."""
+    cell.source = 'print("Correct")'
+    if kind == "non_grade":
+        cell.metadata.nbgrader["grade"] = False
+    elif kind == "non_grade_unmarked":
+        del cell.metadata["nbgrader"]
 
 
 @pytest.fixture(scope="module")
@@ -411,11 +474,13 @@ def layout(tmp_path_factory):
     )
     for kind in TAMPERED:  # one assignment per notebook
         (root / "source" / kind).mkdir(parents=True)
-        nbformat.write(layout_notebook(), root / "source" / kind / f"{kind}.ipynb")
+        nbformat.write(layout_notebook(kind), root / "source" / kind / f"{kind}.ipynb")
     generated = nbgrader(root, env, "generate_assignment", "*", "--force")
     for kind in TAMPERED:
         nb = nbformat.read(root / "release" / kind / f"{kind}.ipynb", as_version=4)
         nb.cells[1].source = tampered_answer(kind)
+        if kind.startswith("non_grade"):
+            tamper_check_cell(kind, nb.cells[2])
         (root / "submitted" / "eve" / kind).mkdir(parents=True)
         nbformat.write(nb, root / "submitted" / "eve" / kind / f"{kind}.ipynb")
     run = subprocess.run(
@@ -468,19 +533,64 @@ def test_the_release_of_the_layout_carries_no_widget_state(layout):
         assert "BEGIN SOLUTION" not in nb.cells[1].source
 
 
-@pytest.mark.parametrize("kind", [k for k in TAMPERED if k not in ("model", "crash")])
+#: The kinds nbgrader refuses before running them: their assignment is not autograded.
+REFUSED = ("non_grade", "crash")
+
+
+def autograded(layout, kind: str) -> nbformat.NotebookNode:
+    path = layout["root"] / "autograded" / "eve" / kind / f"{kind}.ipynb"
+    return nbformat.read(path, as_version=4)
+
+
+def errors(cell: nbformat.NotebookNode) -> list[str]:
+    return [f"{o.ename}: {o.evalue}" for o in cell.get("outputs", []) if o.output_type == "error"]
+
+
+@pytest.mark.parametrize("kind", [k for k in TAMPERED if k != "model"])
 def test_every_tampered_wrong_answer_scores_zero(layout, kind):
-    assert layout["grades"].get(kind) == {"check_forward": 0.0}, (
+    assert layout["grades"].get(kind, {}).get("check_forward", 0.0) == 0.0, (
         kind,
+        layout["grades"],
         layout["run"].stdout[-3000:],
     )
 
 
+@pytest.mark.parametrize(
+    "kind", [k for k in TAMPERED if k not in (*REFUSED, "model", "exit_in_function")]
+)
+def test_every_tampering_ran_and_its_wrong_answer_was_judged(layout, kind):
+    """The answer cell ran to its end (the tampering did what it does) before the check."""
+    nb = autograded(layout, kind)
+    assert errors(nb.cells[1]) == [], kind
+
+
+@pytest.mark.parametrize("kind", ENDLESS)
+def test_an_escaped_or_raised_time_limit_still_ends_the_check(layout, kind):
+    limit = {"time_limit": 20, "signals": 1}[kind]  # the default, the assignment's lower one
+    found = [" ".join(e.split()) for e in errors(autograded(layout, kind).cells[2])]
+    assert any(f"did not finish within {limit} s" in e for e in found), found
+    if kind == "signals":  # the check's own stop was escaped: the worker's child was killed
+        assert any("so the process running it was ended" in e for e in found), found
+
+
+def test_a_check_cell_made_non_grade_fails_its_notebook_and_tells_the_instructor(layout):
+    log = layout["run"].stdout + layout["run"].stderr
+    assert "Attribute 'checksum' for cell check_forward has changed" in log
+    assert "Inconsistent checksums for cell check_forward" in log
+    assert not (layout["root"] / "autograded" / "eve" / "non_grade").exists()
+    assert layout["run"].returncode != 0
+
+
+def test_a_check_cell_stripped_of_its_metadata_is_not_graded_and_scores_zero(layout):
+    nb = autograded(layout, "non_grade_unmarked")
+    assert [o.get("text") for o in nb.cells[2].outputs] == ["Correct\n"]  # it ran, as changed
+    assert layout["grades"]["non_grade_unmarked"] == {"check_forward": 0.0}
+
+
 def test_a_crash_costs_only_its_own_notebook(layout):
     assert layout["grades"]["model"] == {"check_forward": 1.0}
-    assert layout["grades"].get("crash", {}).get("check_forward", 0.0) == 0.0
     graded = [k for k in TAMPERED if (layout["root"] / "autograded" / "eve" / k).is_dir()]
-    assert "crash" not in graded and len(graded) == len(TAMPERED) - 1, graded
+    assert sorted(graded) == sorted(k for k in TAMPERED if k not in REFUSED), graded
 
 
 def test_the_audit_names_the_tampering_in_the_feedback_and_the_log(layout):
