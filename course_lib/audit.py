@@ -50,8 +50,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ._validate import instance, integer
-
 __all__ = [
     "Finding",
     "audit_source",
@@ -167,8 +165,16 @@ class Finding:
     what: str
 
     def __post_init__(self) -> None:
-        integer("line", self.line, low=0)
-        instance("what", self.what, str, "a str")
+        # The standard library only, not course_lib._validate: nbgrader's environment loads
+        # this file by its path, with no numpy and no course_lib package around it.
+        if isinstance(self.line, bool) or not isinstance(self.line, int):
+            raise TypeError(
+                f"line must be an integer >= 0, got {type(self.line).__name__} {self.line!r}"
+            )
+        if self.line < 0:
+            raise ValueError(f"line must be an integer >= 0, got {self.line!r}")
+        if not isinstance(self.what, str):
+            raise TypeError(f"what must be a str, got {type(self.what).__name__} {self.what!r}")
         if not self.what:
             raise ValueError("what must be a non-empty str, got ''")
 
@@ -209,6 +215,12 @@ class _Auditor(ast.NodeVisitor):
         self.found.append(Finding(getattr(node, "lineno", 0), what))
 
     def _target(self, target: ast.AST, node: ast.AST, verb: str) -> None:
+        if isinstance(target, (ast.Tuple, ast.List, ast.Starred)):
+            # `np.cos, np.sin = np.sin, np.cos`: each element is a target of its own
+            elements = target.elts if not isinstance(target, ast.Starred) else [target.value]
+            for element in elements:
+                self._target(element, node, verb)
+            return
         if isinstance(target, (ast.Attribute, ast.Subscript)):
             root = _root(target)
             text = _dotted(target)

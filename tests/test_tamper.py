@@ -543,3 +543,55 @@ def test_an_answer_of_its_own_classes_that_only_order_or_print_audits_clean():
         "        return f'Item({self.cost})'\n\n\nclass Path(list):\n    pass\n"
     )
     assert audit.audit_notebook(notebook(answer)) == []
+
+
+def test_the_audit_loads_by_its_path_with_the_standard_library_alone():
+    """nbgrader_config.py loads course_lib/audit.py by its path in nbgrader's environment
+    (no numpy, no course_lib package; nbconvert, nbformat and traitlets are nbgrader's): a
+    package import there silently drops the audit."""
+    import ast
+    import importlib.util
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = Path(importlib.util.find_spec("course_lib.audit").origin)
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            raise AssertionError(f"line {node.lineno}: a relative import in audit.py")
+        names = (
+            [a.name for a in node.names]
+            if isinstance(node, ast.Import)
+            else [node.module]
+            if isinstance(node, ast.ImportFrom)
+            else []
+        )
+        for name in names:
+            top = name.split(".")[0]
+            assert top in sys.stdlib_module_names or top in {
+                "__future__",
+                "nbconvert",
+                "nbformat",
+                "traitlets",
+            }, f"line {node.lineno}: audit.py imports {name}"
+    # and it really loads that way, with numpy out of reach
+    code = (
+        "import sys, importlib.util; sys.modules['numpy'] = None; "
+        f"spec = importlib.util.spec_from_file_location('course_audit', {str(path)!r}); "
+        "m = sys.modules['course_audit'] = importlib.util.module_from_spec(spec); "
+        "spec.loader.exec_module(m); "
+        "print(m.audit_source('checks = None'))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "checks" in out.stdout
+
+
+def test_the_audit_sees_module_attributes_assigned_in_one_statement():
+    """``np.cos, np.sin = np.sin, np.cos`` patches two functions at once (it was not flagged)."""
+    from course_lib.audit import audit_source
+
+    found = audit_source("import numpy as np\nnp.cos, np.sin = np.sin, np.cos\n")
+    assert [f.what.split("`")[1] for f in found] == ["np.cos", "np.sin"]
+    assert audit_source("a, b = 1, 2\n") == []
