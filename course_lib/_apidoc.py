@@ -25,6 +25,7 @@ import re
 import sys
 import tempfile
 from pathlib import Path
+import types
 from types import ModuleType
 
 __all__: list[str] = []
@@ -157,7 +158,18 @@ def _members(cls: type) -> list[str]:
     return [line.removesuffix(":") for line in lines]
 
 
+def _is_alias(obj: object) -> bool:
+    # tuple[...] and Union[...] aliases; on Python 3.10 inspect.isclass(tuple[int]) is True
+    generic = (types.GenericAlias, getattr(types, "UnionType", types.GenericAlias))
+    return isinstance(obj, generic) or (
+        type(obj).__module__ == "typing" and getattr(obj, "__origin__", None) is not None
+    )
+
+
 def _entry(name: str, obj: object) -> list[str]:
+    if _is_alias(obj):
+        text = re.sub(r"\b(?:[A-Za-z_]\w*\.)+([A-Za-z_]\w*)", r"\1", repr(obj))
+        return [f"- `{name}` (type alias): `{text}`"]
     if inspect.isclass(obj):
         kind = "exception" if issubclass(obj, BaseException) else "class"
         sig = "" if issubclass(obj, BaseException) else signature(obj).removesuffix(" -> None")

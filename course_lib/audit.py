@@ -510,7 +510,11 @@ class AuditAnswers(_Base):  # type: ignore[misc,valid-type]
 
     enabled = True
 
+    def __init__(self, **kw: Any) -> None:  # nbconvert's keyword configuration, passed on
+        super().__init__(**kw)
+
     def preprocess(self, nb: Any, resources: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+        """Mark the check cells at or after the first tampering cell; log the findings."""
         found = mark_tampered(nb)
         log = getattr(self, "log", None)
         for index, findings in found:
@@ -529,7 +533,11 @@ class ClearWidgetState(_Base):  # type: ignore[misc,valid-type]
 
     enabled = True
 
+    def __init__(self, **kw: Any) -> None:  # nbconvert's keyword configuration, passed on
+        super().__init__(**kw)
+
     def preprocess(self, nb: Any, resources: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+        """Drop the notebook's saved widget state."""
         nb.metadata.pop("widgets", None)
         return nb, resources
 

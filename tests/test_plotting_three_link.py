@@ -154,7 +154,10 @@ def test_a_wave_with_unreached_cells_is_drawn_without_them():
     (cs,) = draw_wave_contours(cost, resolution_deg=2, levels=[4, 8])
     assert list(cs.levels) == [4, 8]
     # the wall's cells are left out: every vertex lies in a grid square of four reached cells
-    xy = np.concatenate(cs.allsegs[0] + cs.allsegs[1]) / 2  # grid units
+    # grid units; a level's segments are a list of arrays (matplotlib 3.9+) or, on 3.8, one
+    # array when the level has a single segment
+    segments = [s for level in cs.allsegs for s in (level if isinstance(level, list) else [level])]
+    xy = np.concatenate([np.reshape(s, (-1, 2)) for s in segments]) / 2
     assert len(xy) > 10
     lo, hi = np.floor(xy + 1e-9).astype(int), np.ceil(xy - 1e-9).astype(int)
     for i in (lo[:, 0], hi[:, 0]):
