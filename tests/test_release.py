@@ -17,6 +17,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+import aio
 import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
@@ -396,7 +397,7 @@ def executed(tmp_path_factory) -> dict[str, nbformat.NotebookNode]:
     async def side_by_side():
         return await asyncio.gather(*(execute(nb, cwd, env) for nb, env in runs.values()))
 
-    return dict(zip(runs, asyncio.run(side_by_side())))
+    return dict(zip(runs, aio.run(side_by_side())))
 
 
 def errors(nb):

@@ -24,6 +24,7 @@ import os
 import re
 from pathlib import Path
 
+import aio
 import nbformat
 import pytest
 
@@ -122,7 +123,7 @@ def executed() -> dict[tuple[str, str], nbformat.NotebookNode]:
     async def all_runs():
         return await asyncio.gather(*(one(*run) for run in RUNS))
 
-    return dict(zip(RUNS, asyncio.run(all_runs())))
+    return dict(zip(RUNS, aio.run(all_runs())))
 
 
 def text_of(cell) -> str:

@@ -10,6 +10,8 @@ the tip, answers Enter. No label of any explorer is cut short.
 from __future__ import annotations
 
 import json
+import math
+import re
 import time
 
 import browser_harness as bh
@@ -154,8 +156,12 @@ def test_enter_on_the_tip_button_moves_the_tip_to_the_target(page):
     page.keyboard.press("Enter")
     assert _until(page, lambda: _status(cell) != status0), status0
     status = _status(cell)
-    # the arm explorer's default target (60, 40) is within reach: the tip is put there
-    assert "the tip is at (60.0, 40.0)" in status, status
+    # the arm explorer's default target (60, 40) is within reach: the tip is put there, to
+    # within what the pose sliders' 1-degree steps allow once the page echoes their values
+    # back (about 0.6 unit here: (59.8, 40.2))
+    found = re.search(r"the tip is at \((-?[\d.]+), (-?[\d.]+)\)", status)
+    assert found, status
+    assert math.dist((float(found[1]), float(found[2])), (60.0, 40.0)) <= 1.0, status
     assert cell.evaluate(bh._FIGURE_JS) != figure0
 
 
