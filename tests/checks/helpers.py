@@ -57,3 +57,22 @@ def assert_message_is_plain(result) -> None:
     assert "Traceback" not in text and 'File "' not in text
     assert not re.search(r"0x[0-9a-f]{6,}", text), text
     assert len(text) < 800, text
+
+
+def assert_catalogue_covers(notebook: str, wrong: dict) -> None:
+    """The notebook's catalogue has every exercise, each with five distinct wrong answers."""
+    from course_lib.checks import EXERCISES
+
+    assert sorted(wrong) == sorted(EXERCISES[notebook])
+    for name, wrongs in wrong.items():
+        assert len({fn for fn, _ in wrongs}) == len(wrongs) >= 5, name
+
+
+def assert_fails_naming_its_slip(name: str, wrong, words: str) -> None:
+    """``check_<name>`` refuses ``wrong`` with a plain hint that contains ``words``."""
+    result = check_of(name)(wrong)
+    assert result.state == "failed", f"{wrong.__name__}: {result}"
+    assert words in result.message, f"{wrong.__name__}: {result.message}"
+    assert "check itself failed" not in result.message, result.message
+    assert "bug in course_lib" not in result.message, f"{wrong.__name__}: {result}"
+    assert_message_is_plain(result)

@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 from helpers import (
     MODELS,
-    assert_message_is_plain,
-    check_of,
+    assert_catalogue_covers,
+    assert_fails_naming_its_slip,
 )
 
-from course_lib.checks import EXERCISES
 from course_lib.checks import nb02_configuration_space as nb02
 from course_lib.cspace import build_cspace, collides
 from course_lib.geometry import Circle, Rectangle, Workspace, segment_point_distance
@@ -151,20 +150,12 @@ CATALOGUE = [(name, k) for name in WRONG for k in range(len(WRONG[name]))]
 
 
 def test_the_catalogue_covers_every_exercise_with_five_distinct_wrong_answers():
-    assert sorted(WRONG) == sorted(EXERCISES["02_configuration_space"])
-    for name, wrongs in WRONG.items():
-        assert len({fn for fn, _ in wrongs}) == len(wrongs) >= 5, name
+    assert_catalogue_covers("02_configuration_space", WRONG)
 
 
 @pytest.mark.parametrize(("name", "k"), CATALOGUE)
 def test_a_wrong_answer_fails_with_the_hint_naming_its_slip(name, k):
-    wrong, words = WRONG[name][k]
-    result = check_of(name)(wrong)
-    assert result.state == "failed", f"{wrong.__name__}: {result}"
-    assert words in result.message, f"{wrong.__name__}: {result.message}"
-    assert "check itself failed" not in result.message, result.message
-    assert "bug in course_lib" not in result.message, f"{wrong.__name__}: {result}"
-    assert_message_is_plain(result)
+    assert_fails_naming_its_slip(name, *WRONG[name][k])
 
 
 def test_cspace_check_has_no_near_ties():

@@ -11,13 +11,12 @@ import numpy as np
 import pytest
 from helpers import (
     MODELS,
-    assert_message_is_plain,
-    check_of,
+    assert_catalogue_covers,
+    assert_fails_naming_its_slip,
 )
 from scipy import ndimage
 
 from course_lib import checks, scenarios
-from course_lib.checks import EXERCISES
 from course_lib.geometry import Circle, Workspace
 from course_lib.scenarios import Scenario
 
@@ -111,20 +110,12 @@ CATALOGUE = [(name, k) for name in WRONG for k in range(len(WRONG[name]))]
 
 
 def test_the_catalogue_covers_every_exercise_with_five_distinct_wrong_answers():
-    assert sorted(WRONG) == sorted(EXERCISES["05_local_minima"])
-    for name, wrongs in WRONG.items():
-        assert len({fn for fn, _ in wrongs}) == len(wrongs) >= 5, name
+    assert_catalogue_covers("05_local_minima", WRONG)
 
 
 @pytest.mark.parametrize(("name", "k"), CATALOGUE)
 def test_a_wrong_answer_fails_with_the_hint_naming_its_slip(name, k):
-    wrong, words = WRONG[name][k]
-    result = check_of(name)(wrong)
-    assert result.state == "failed", f"{wrong.__name__}: {result}"
-    assert words in result.message, f"{wrong.__name__}: {result.message}"
-    assert "check itself failed" not in result.message, result.message
-    assert "bug in course_lib" not in result.message, f"{wrong.__name__}: {result}"
-    assert_message_is_plain(result)
+    assert_fails_naming_its_slip(name, *WRONG[name][k])
 
 
 def test_find_trap_follows_the_instructors_scenario_and_workspace():
