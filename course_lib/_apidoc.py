@@ -24,8 +24,8 @@ import pkgutil
 import re
 import sys
 import tempfile
-from pathlib import Path
 import types
+from pathlib import Path
 from types import ModuleType
 
 __all__: list[str] = []
