@@ -11,6 +11,7 @@ still names the session's temporary HOME on its command line. Nothing is killed 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -23,6 +24,7 @@ import sys
 import time
 import urllib.error
 import urllib.request
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -520,6 +522,40 @@ def output_problems(nb: dict, cells: list[dict]) -> list[str]:
             if src["cell_type"] == "code" and _source(src).strip() and not _ran(cell["prompt"]):
                 problems.append(f"{_cell_label(nb, i)} did not run (prompt {cell['prompt']!r})")
     return problems
+
+
+@contextlib.contextmanager
+def scratch_notebook(
+    browser, server: LabServer, rel_path: str, nb: dict, *, images: int, shot: str
+) -> Iterator[object]:
+    """Run a notebook made by a test in a fresh page, once, and hand the page out.
+
+    ``nb`` is written to ``rel_path`` in the server's folder, opened and run to the end with
+    no error or stderr output, and the page waits until ``images`` explorer images show.
+    Afterwards the page is saved as ``ARTIFACTS_DIR / shot``, closed, and its kernel shut down.
+    """
+    dest = server.root / rel_path
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    dest.write_text(json.dumps(nb), encoding="utf-8")
+    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    page = context.new_page()
+    page.set_default_timeout(30_000)
+    try:
+        open_notebook(page, server, rel_path, len(nb["cells"]))
+        cells = run_all(page, nb, RUN_TIMEOUT)
+        problems = output_problems(nb, cells)
+        assert not problems, problems
+        page.wait_for_function(
+            "([n]) => document.querySelectorAll('img.widget-image').length >= n",
+            arg=[images],
+            timeout=60_000,
+        )
+        yield page
+        screenshot(page, ARTIFACTS_DIR / shot)
+    finally:
+        context.close()
+        with contextlib.suppress(OSError):
+            server.shutdown_kernels(rel_path)
 
 
 def _wait_for(page, predicate, timeout: float):

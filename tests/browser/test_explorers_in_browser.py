@@ -9,7 +9,6 @@ point from the figure's transforms, scaled to the image as the page shows it.
 
 from __future__ import annotations
 
-import json
 import re
 import time
 
@@ -55,30 +54,15 @@ def _notebook() -> dict:
 def opened(browser, lab_server):
     """The notebook, run once in one page for the whole module (the tests share its state
     in order: each leaves the explorers usable for the next)."""
-    nb = _notebook()
-    rel = "explorers/hands_on.ipynb"
-    dest = lab_server.root / rel
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    dest.write_text(json.dumps(nb), encoding="utf-8")
-    context = browser.new_context(viewport={"width": 1400, "height": 1000})
-    page = context.new_page()
-    page.set_default_timeout(30_000)
-    try:
-        bh.open_notebook(page, lab_server, rel, len(nb["cells"]))
-        cells = bh.run_all(page, nb, bh.RUN_TIMEOUT)
-        problems = bh.output_problems(nb, cells)
-        assert not problems, problems
-        page.wait_for_function(
-            "() => document.querySelectorAll('img.widget-image').length >= 3", timeout=30_000
-        )
+    with bh.scratch_notebook(
+        browser,
+        lab_server,
+        "explorers/hands_on.ipynb",
+        _notebook(),
+        images=3,
+        shot="explorers-hands-on.png",
+    ) as page:
         yield page
-        bh.screenshot(page, bh.ARTIFACTS_DIR / "explorers-hands-on.png")
-    finally:
-        context.close()
-        try:
-            lab_server.shutdown_kernels(rel)
-        except OSError:
-            pass
 
 
 def _cell(page, index: int):

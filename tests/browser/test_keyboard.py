@@ -9,7 +9,6 @@ the tip, answers Enter. No label of any explorer is cut short.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import time
@@ -49,33 +48,16 @@ def _notebook() -> dict:
 def page(browser, lab_server):
     """The scratch notebook, run once; the tests share its explorers."""
     t0 = time.monotonic()
-    nb = _notebook()
-    rel = "keyboard/every_explorer.ipynb"
-    dest = lab_server.root / rel
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    dest.write_text(json.dumps(nb), encoding="utf-8")
-    context = browser.new_context(viewport={"width": 1400, "height": 1000})
-    pg = context.new_page()
-    pg.set_default_timeout(30_000)
-    try:
-        bh.open_notebook(pg, lab_server, rel, len(nb["cells"]))
-        cells = bh.run_all(pg, nb, bh.RUN_TIMEOUT)
-        problems = bh.output_problems(nb, cells)
-        assert not problems, problems
-        pg.wait_for_function(
-            "([n]) => document.querySelectorAll('img.widget-image').length >= n",
-            arg=[len(EXPLORERS)],
-            timeout=60_000,
-        )
+    with bh.scratch_notebook(
+        browser,
+        lab_server,
+        "keyboard/every_explorer.ipynb",
+        _notebook(),
+        images=len(EXPLORERS),
+        shot="keyboard-every-explorer.png",
+    ) as pg:
         bh.TIMINGS.append(("keyboard: open and run six explorers", time.monotonic() - t0))
         yield pg
-        bh.screenshot(pg, bh.ARTIFACTS_DIR / "keyboard-every-explorer.png")
-    finally:
-        context.close()
-        try:
-            lab_server.shutdown_kernels(rel)
-        except OSError:
-            pass
 
 
 def _cell(page, index: int):
