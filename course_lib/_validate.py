@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._constants import MAX_DENSE_CHECKS
+from ._constants import MAX_COORDINATE, MAX_DENSE_CHECKS
 
 __all__ = [
     "number",
@@ -30,6 +30,8 @@ __all__ = [
     "choice",
     "instance",
     "pair",
+    "length",
+    "position",
     "configuration",
     "configurations",
     "path",
@@ -344,6 +346,44 @@ def pair(
         raise ValueError(f"{name} must be {what}, got shape {arr.shape} from {_show(value)}")
     _finite(name, arr, what, value)
     return float(arr[0]), float(arr[1])
+
+
+def length(name: str, value: Any) -> float:
+    """``value`` as a length: a finite number in ``(0, MAX_COORDINATE]`` (a link of an arm).
+
+    The one rule for the links of every arm: positive, at most 1e9 workspace units, and a
+    bool is not a length.
+
+    Examples
+    --------
+    >>> length("l1", 35)
+    35.0
+    >>> length("l2", 0)
+    Traceback (most recent call last):
+    ...
+    ValueError: l2 must be a finite number in (0, 1e+09] (a length), got 0
+    """
+    return number(name, value, low=0, strict=True, high=MAX_COORDINATE, unit="a length")
+
+
+def position(name: str, value: Any) -> tuple[float, float]:
+    """``value`` as a point of the plane: :func:`pair`, each coordinate at most 1e9 in size.
+
+    A coordinate out of range is named ``"<name> x"`` or ``"<name> y"`` (an arm's base).
+
+    Examples
+    --------
+    >>> position("base", [50, np.int64(10)])
+    (50.0, 10.0)
+    >>> position("base", (0, -1e10))
+    Traceback (most recent call last):
+    ...
+    ValueError: base y must be a finite number in [-1e+09, 1e+09], got -10000000000.0
+    """
+    x, y = pair(name, value)
+    for axis, c in (("x", x), ("y", y)):
+        number(f"{name} {axis}", c, low=-MAX_COORDINATE, high=MAX_COORDINATE)
+    return x, y
 
 
 def _shaped(

@@ -23,14 +23,15 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._constants import MAX_COORDINATE, TWO_PI
+from ._constants import TWO_PI
 from ._validate import (
     check_memory,
     configurations,
     finite_array,
     instance,
+    length,
     number,
-    pair,
+    position,
     readonly,
 )
 from .geometry import Workspace
@@ -89,14 +90,8 @@ class Arm3:
 
     def __post_init__(self) -> None:
         for name in ("l1", "l2", "l3"):
-            value = number(
-                name, getattr(self, name), low=0, strict=True, high=MAX_COORDINATE, unit="a length"
-            )
-            object.__setattr__(self, name, value)
-        bx, by = pair("base", self.base)
-        for name, c in (("base x", bx), ("base y", by)):
-            number(name, c, low=-MAX_COORDINATE, high=MAX_COORDINATE)
-        object.__setattr__(self, "base", (bx, by))
+            object.__setattr__(self, name, length(name, getattr(self, name)))
+        object.__setattr__(self, "base", position("base", self.base))
 
     @property
     def lengths(self) -> tuple[float, float, float]:

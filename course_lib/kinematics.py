@@ -17,8 +17,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._constants import ELBOWS, MAX_COORDINATE, TWO_PI
-from ._validate import choice, finite_array, number, pair
+from ._constants import ELBOWS, TWO_PI
+from ._validate import choice, finite_array, length, position
 
 __all__ = ["Arm", "UnreachableError"]
 
@@ -83,14 +83,8 @@ class Arm:
 
     def __post_init__(self) -> None:
         for name in ("l1", "l2"):
-            length = number(
-                name, getattr(self, name), low=0, strict=True, high=MAX_COORDINATE, unit="a length"
-            )
-            object.__setattr__(self, name, length)
-        bx, by = pair("base", self.base)
-        for name, c in (("base x", bx), ("base y", by)):
-            number(name, c, low=-MAX_COORDINATE, high=MAX_COORDINATE)
-        object.__setattr__(self, "base", (bx, by))
+            object.__setattr__(self, name, length(name, getattr(self, name)))
+        object.__setattr__(self, "base", position("base", self.base))
 
     @property
     def reach(self) -> tuple[float, float]:

@@ -252,3 +252,45 @@ def test_two_pi_comes_from_constants_everywhere():
         "plotting.three_link",
     ):  # (course_lib.wavefront is a function)
         assert importlib.import_module(f"course_lib.{name}").TWO_PI is _constants.TWO_PI
+
+
+@pytest.mark.parametrize(
+    "value, error, words",
+    [
+        (0, ValueError, "l2 must be a finite number in (0, 1e+09] (a length), got 0"),
+        (1e10, ValueError, "l2 must be a finite number in (0, 1e+09]"),
+        (True, TypeError, "l2 must be a finite number in (0, 1e+09] (a length), got bool"),
+    ],
+)
+def test_every_arm_checks_its_links_by_the_one_length_rule(value, error, words):
+    from course_lib.arm3 import Arm3
+    from course_lib.kinematics import Arm
+
+    for make in (lambda: V.length("l2", value), lambda: Arm(1, value), lambda: Arm3(1, value, 1)):
+        with pytest.raises(error) as info:
+            make()
+        assert str(info.value).startswith(words)
+
+
+@pytest.mark.parametrize(
+    "base, error, words",
+    [
+        ((1e10, 0), ValueError, "base x must be a finite number in [-1e+09, 1e+09]"),
+        ((0, -1e10), ValueError, "base y must be a finite number in [-1e+09, 1e+09]"),
+        ((True, 0), TypeError, "base must be a pair of finite numbers (x, y), not bools"),
+        ((1, 2, 3), ValueError, "base must be a pair of finite numbers (x, y), got shape (3,)"),
+    ],
+)
+def test_every_arm_checks_its_base_by_the_one_position_rule(base, error, words):
+    from course_lib.arm3 import Arm3
+    from course_lib.kinematics import Arm
+
+    assert V.position("base", (1e9, -1e9)) == (1e9, -1e9)
+    for make in (
+        lambda: V.position("base", base),
+        lambda: Arm(1, 1, base=base),
+        lambda: Arm3(1, 1, 1, base=base),
+    ):
+        with pytest.raises(error) as info:
+            make()
+        assert str(info.value).startswith(words)
