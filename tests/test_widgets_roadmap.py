@@ -170,3 +170,31 @@ def test_the_browser_benchmark_times_real_sliders_of_every_explorer():
         w = eval(build, {"widgets": widgets})
         labels = [c.description for c in w.controls.values() if hasattr(c, "step")]
         assert description in labels, (name, description, labels)
+
+
+def test_every_slider_of_the_explorers_is_made_by_one_factory():
+    """No explorer module builds a slider itself (the roadmap's had a factory of its own):
+    each goes through ``_base._slider``, so all carry the same label and control widths."""
+    import ast
+    from pathlib import Path
+
+    import course_lib.widgets as pkg
+
+    folder = Path(pkg.__file__).parent
+    made_here = {
+        (path.name, node.lineno)
+        for path in sorted(folder.glob("*.py"))
+        if path.name != "_base.py"
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+        if isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Attribute)
+        and node.func.attr in ("FloatSlider", "IntSlider")
+    }
+    assert made_here == set()
+    arm = pkg.arm_explorer().controls["alpha_deg"]
+    w = roadmap_explorer(samples=100)
+    for name in ("samples", "k", "radius_deg", "seed"):
+        c = w.controls[name]
+        assert type(c).__name__ == "IntSlider" and not c.continuous_update, name
+        assert c.style.description_width == arm.style.description_width, name
+        assert c.layout.width == arm.layout.width, name

@@ -9,7 +9,8 @@ import html
 import math
 import numbers
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Hashable, Iterator, Sequence
+from typing import TypeVar
 
 import ipywidgets as W
 import numpy as np
@@ -19,6 +20,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .. import scenarios
+from .._constants import TWO_PI
 from .._validate import choice, flag, instance, number
 from ._compositor import IMAGE_FORMAT, Compositor
 
@@ -32,6 +34,8 @@ MOVE_WAIT_MS = 40
 #: it queued behind slower updates, and a later move (or the release) supersedes it.
 STALE_MS = 30
 
+T = TypeVar("T")
+
 _PROBLEM_STYLE = "color:#b00020"
 _LABEL_WIDTH = "9em"
 _CONTROL_WIDTH = "25em"
@@ -42,7 +46,47 @@ class Problem(ValueError):
 
 
 def _deg(x: float) -> float:
+    """An angle (radians) as a slider's start value: degrees, 0 to 360."""
     return float(np.degrees(x) % 360.0)
+
+
+def _degrees(q: np.ndarray) -> np.ndarray:
+    """Configurations (radians, any shape) as the C-space plots show them: each angle in
+    degrees, from 0 to 360.
+
+    >>> _degrees(np.array([-np.pi / 2, 5 * np.pi])).round(6).tolist()
+    [270.0, 180.0]
+    """
+    return np.degrees(np.mod(np.asarray(q, dtype=float), TWO_PI))
+
+
+def _pose(q: np.ndarray) -> str:
+    """A configuration (radians) in words: its angles in degrees, 0 to 360.
+
+    >>> _pose(np.array([np.pi, -np.pi / 4]))
+    '(180, 315) deg'
+    """
+    d = _degrees(q)
+    return f"({d[0]:.0f}, {d[1]:.0f}) deg"
+
+
+def _memo(cache: dict, key: Hashable, make: Callable[[], T], most: int) -> T:
+    """``cache[key]``, made by ``make()`` the first time: an explorer's memory of what it
+    computed for the control values seen, emptied once it holds more than ``most``.
+
+    >>> cache = {}
+    >>> _memo(cache, "a", lambda: 1, 1), _memo(cache, "a", lambda: 2, 1)
+    (1, 1)
+    >>> _memo(cache, "b", lambda: 3, 1), _memo(cache, "c", lambda: 4, 1), sorted(cache)
+    (3, 4, ['c'])
+    """
+    value = cache.get(key)
+    if value is None:
+        value = make()
+        if len(cache) > most:
+            cache.clear()
+        cache[key] = value
+    return value
 
 
 def _slider(
@@ -53,20 +97,36 @@ def _slider(
     step: float,
     *,
     continuous: bool = True,
-    fmt: str = ".0f",
-) -> W.FloatSlider:
+    fmt: str | None = None,
+    whole: bool = False,
+) -> W.FloatSlider | W.IntSlider:
+    """Every explorer's slider: the common label and control widths, ``value`` clipped to
+    ``[lo, hi]`` (a value that is not finite starts at ``lo``).
+
+    ``whole=True`` makes an ``IntSlider`` (readout ``"d"``), otherwise a ``FloatSlider``
+    (readout ``".0f"``); ``fmt`` is another readout format.
+
+    >>> s = _slider("k", 30, 1, 20, 1, continuous=False, whole=True)
+    >>> type(s).__name__, s.value, s.readout_format, s.continuous_update
+    ('IntSlider', 20, 'd', False)
+    >>> _slider("x", float("nan"), 0.5, 10.0, 0.5, fmt=".1f").value
+    0.5
+    """
     # continuous: a dragged slider updates while it moves. The front end sends a new value
     # only once the kernel has answered the last one (it merges the values in between), so
     # the latest value wins, nothing queues up, and the value at release is always drawn.
+    # continuous=False (a slow update): a new value only when the slider is let go.
     value = float(value) if math.isfinite(value) else lo
-    return W.FloatSlider(
-        value=float(np.clip(value, lo, hi)),
+    value = float(np.clip(value, lo, hi))
+    kind = W.IntSlider if whole else W.FloatSlider
+    return kind(
+        value=int(value) if whole else value,
         min=lo,
         max=hi,
         step=step,
         description=description,
         continuous_update=continuous,
-        readout_format=fmt,
+        readout_format=fmt or ("d" if whole else ".0f"),
         style={"description_width": _LABEL_WIDTH},
         layout=W.Layout(width=_CONTROL_WIDTH),
     )

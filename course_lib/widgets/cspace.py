@@ -24,6 +24,7 @@ from ._base import (
     Explorer,
     Problem,
     _deg,
+    _memo,
     _new_figure,
     _scenario,
     _slider,
@@ -306,12 +307,7 @@ class _CSpaceExplorer(Explorer):
         arm = Arm(l1, l2, base=self._scenario.arm.base)
         res = float(self.value("resolution_deg"))
         key = (l1, l2, ws, res)
-        cs = self._cache.get(key)
-        if cs is None:
-            cs = build_cspace(arm, ws, resolution_deg=res)
-            if len(self._cache) > 16:
-                self._cache.clear()
-            self._cache[key] = cs
+        cs = _memo(self._cache, key, lambda: build_cspace(arm, ws, resolution_deg=res), 16)
         if cs is not self.cs:
             resized = cs.n != self.cs.n
             self.invalidate(frame=resized)

@@ -23,7 +23,7 @@ from mpl_toolkits.mplot3d import Axes3D, proj3d
 from .. import plotting as P
 from .. import scenarios
 from ..kinematics import UnreachableError
-from ._base import Explorer, Problem, _new_figure, _scenario, _slider, _toggle
+from ._base import Explorer, Problem, _degrees, _memo, _new_figure, _scenario, _slider, _toggle
 
 __all__ = ["field_explorer"]
 
@@ -173,7 +173,7 @@ class _FieldExplorer(Explorer):
             [], [], "*", color=P.GOAL_COLOR, markeredgecolor="w", markersize=14, zorder=5
         )
         if self.goal is not None:
-            g = np.degrees(np.mod(self.goal, 2 * np.pi))
+            g = _degrees(self.goal)
             self.goal_marker.set_data([g[0]], [g[1]])
         n = self.cs.n
         self.idx_surface, self.idx_contour = (
@@ -204,19 +204,18 @@ class _FieldExplorer(Explorer):
         linear in the gains, ``zeta * U(1, 0) + eta * U(0, 1)`` (occupied cells ``inf``),
         so a new ``zeta`` or ``eta`` costs one multiply-add instead of a new field."""
         key = (task.rho0, task.aggregate)
-        units = self._units.get(key)
-        if units is None:
-            att = task.with_(zeta=1.0, eta=0.0).field(self.cs).grid()[0]
-            rep = task.with_(zeta=0.0, eta=1.0).field(self.cs).grid()[0]
-            blocked = ~(np.isfinite(att) & np.isfinite(rep))
-            units = (np.where(blocked, 0.0, att), np.where(blocked, 0.0, rep), blocked)
-            if len(self._units) > 8:
-                self._units.clear()
-            self._units[key] = units
-        att, rep, blocked = units
+        att, rep, blocked = _memo(self._units, key, lambda: self._unit_grids(task), 8)
         u = task.zeta * att + task.eta * rep
         u[blocked] = np.inf
         return u
+
+    def _unit_grids(self, task: scenarios.Scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The attractive and the repulsive potential of unit gains (0 where blocked) and
+        the blocked cells."""
+        att = task.with_(zeta=1.0, eta=0.0).field(self.cs).grid()[0]
+        rep = task.with_(zeta=0.0, eta=1.0).field(self.cs).grid()[0]
+        blocked = ~(np.isfinite(att) & np.isfinite(rep))
+        return np.where(blocked, 0.0, att), np.where(blocked, 0.0, rep), blocked
 
     def _compute(self) -> str:
         self.invalidate()
@@ -249,7 +248,7 @@ class _FieldExplorer(Explorer):
         self.contour_levels = levels
         free = np.isfinite(u)
         i, j = self.cs.cell_of(self.goal)
-        g = np.degrees(np.mod(self.goal, 2 * np.pi))
+        g = _degrees(self.goal)
         return (
             f"Potential of zeta {task.zeta:.3g}, eta {task.eta:.3g}, rho0 "
             f"{np.degrees(task.rho0):.1f} deg ({task.aggregate} of the repulsive terms) is "

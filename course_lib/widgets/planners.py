@@ -13,11 +13,23 @@ from matplotlib.figure import Figure
 
 from .. import plotting as P
 from .. import scenarios
+from .._constants import TWO_PI
 from ..descent import gradient_descent
 from ..kinematics import UnreachableError
 from ..paths import joint_length
 from ..wavefront import first_collision, wavefront, wavefront_path
-from ._base import Explorer, Problem, _checkbox, _new_figure, _scenario, _slider, _toggle
+from ._base import (
+    Explorer,
+    Problem,
+    _checkbox,
+    _degrees,
+    _memo,
+    _new_figure,
+    _pose,
+    _scenario,
+    _slider,
+    _toggle,
+)
 from .field import _gain_slider, _rho0
 
 __all__ = ["descent_explorer", "wavefront_explorer"]
@@ -30,12 +42,6 @@ def _describe_descent(status: str, steps: int) -> str:
         "collision": f"descent: ran into an obstacle after {steps} steps.",
         "max_iterations": f"descent: gave up after {steps} steps without reaching the goal.",
     }.get(status, f"descent: {status} after {steps} steps.")
-
-
-def _pose(q: np.ndarray) -> str:
-    """A configuration (radians) in words: its angles in degrees, 0 to 360."""
-    d = np.degrees(np.mod(np.asarray(q, dtype=float), 2 * np.pi))
-    return f"({d[0]:.0f}, {d[1]:.0f}) deg"
 
 
 def _cap(text: str) -> str:
@@ -134,7 +140,7 @@ class _PlannerExplorer(Explorer):
                 f"({lo:g} to {hi:g} from the base)."
             ) from None
         marker = self.cs_start if name == "start" else self.cs_goal
-        d = np.degrees(np.mod(q, 2 * np.pi))
+        d = _degrees(q)
         marker.set_data([d[0]], [d[1]])  # also when it collides: see where it lies
         if not self.cs.is_free(q):
             raise Problem(
@@ -156,7 +162,7 @@ class _PlannerExplorer(Explorer):
     def set_configuration(self, end: str, q) -> None:
         """Set the ``"start"`` or ``"goal"`` to configuration ``q`` (radians): its tip
         position and the elbow whose inverse kinematics gives ``q`` back."""
-        q = np.mod(np.asarray(q, dtype=float), 2 * np.pi)
+        q = np.mod(np.asarray(q, dtype=float), TWO_PI)
         _, tip = self.arm.forward(q[0], q[1])
         elbow = "up"
         for branch in ("up", "down"):
@@ -347,12 +353,9 @@ class _WavefrontExplorer(_PlannerExplorer):
             self._show_grid(np.where(self.cs.occupied, 1, 0))  # no goal, no wave
             raise
         key = (tuple(int(k) for k in self.cs.cell_of(goal)), wrap, cc)
-        grid = self._waves.get(key)
-        if grid is None:
-            grid = wavefront(self.cs, goal, wrap=wrap, corner_cutting=cc)
-            if len(self._waves) > 8:
-                self._waves.clear()
-            self._waves[key] = grid
+        grid = _memo(
+            self._waves, key, lambda: wavefront(self.cs, goal, wrap=wrap, corner_cutting=cc), 8
+        )
         self._show_grid(grid)
         start = self._end("start")
         # the labels just shown: the walk needs no second wave

@@ -12,53 +12,39 @@ from functools import partial
 
 import ipywidgets as W
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
 from .. import plotting as P
 from .. import scenarios
-from .._constants import TWO_PI
 from .._validate import choice, integer, number
 from ..paths import collision_test, joint_length, shortcut, tip_travel
 from ..plotting.three_link import draw_roadmap
 from ..roadmap import Roadmap, build_roadmap
 from ..wavefront import first_collision
-from ._base import Explorer
+from ._base import _LABEL_WIDTH, Explorer, _checkbox, _degrees, _new_figure, _pose, _slider
 
 __all__ = ["roadmap_explorer"]
 
-_STYLE = {"description_width": "9em"}
-_WIDTH = W.Layout(width="25em")
 SETUPS = ("PATH_1", "PATH_2", "PATH_3", "LOCAL_MINIMUM")
-
-
-def _int_slider(description: str, value: int, lo: int, hi: int, step: int = 1) -> W.IntSlider:
-    return W.IntSlider(
-        value=value,
-        min=lo,
-        max=hi,
-        step=step,
-        description=description,
-        continuous_update=False,
-        style=_STYLE,
-        layout=_WIDTH,
-    )
 
 
 class _RoadmapExplorer(Explorer):
     def __init__(self, setup: str, samples: int, k: int, radius_deg: int, seed: int):
+        # whole numbers; the roadmap is rebuilt when a slider is let go, not while it moves
+        count = partial(_slider, continuous=False, whole=True)
         controls = {
             "setup": W.Dropdown(
-                options=list(SETUPS), value=setup, description="set-up", style=_STYLE
+                options=list(SETUPS),
+                value=setup,
+                description="set-up",
+                style={"description_width": _LABEL_WIDTH},
             ),
-            "samples": _int_slider("samples", samples, 10, 600, 10),
-            "k": _int_slider("neighbours k", k, 1, 20),
-            "radius_deg": _int_slider("radius (deg)", radius_deg, 5, 180, 5),
-            "seed": _int_slider("seed", seed, 0, 19),
-            "shorten": W.Checkbox(value=True, description="shorten the path", indent=False),
+            "samples": count("samples", samples, 10, 600, 10),
+            "k": count("neighbours k", k, 1, 20, 1),
+            "radius_deg": count("radius (deg)", radius_deg, 5, 180, 5),
+            "seed": count("seed", seed, 0, 19, 1),
+            "shorten": _checkbox("shorten the path", True),
         }
-        fig = Figure(figsize=(10.5, 4.8), dpi=80, layout="constrained")
-        FigureCanvasAgg(fig)
+        fig = _new_figure(10.5, 4.8)
         self.ax_cs, self.ax_ws = fig.subplots(1, 2)
         self._cache: dict[tuple, Roadmap] = {}
         # per set-up and seed: the last roadmap built, reused by the next build
@@ -159,7 +145,7 @@ class _RoadmapExplorer(Explorer):
         line), nodes and path drawn anew in place of the last ones, over the set-up's frame;
         the start and goal markers and the tip's trace are made once per set-up."""
         if self._art is None:
-            ends = np.degrees(np.mod(np.stack([s.start_q(), s.goal_q()]), TWO_PI))
+            ends = _degrees(np.stack([s.start_q(), s.goal_q()]))
             (start,) = self.ax_cs.plot(*ends[0], "o", color=P.START_COLOR, markersize=8)
             (goal,) = self.ax_cs.plot(*ends[1], "*", color=P.GOAL_COLOR, markersize=13)
             (trace,) = self.ax_ws.plot([], [], color=P.PATH_COLOR, lw=2)
@@ -180,12 +166,6 @@ class _RoadmapExplorer(Explorer):
         # layers are drawn in this order: edges, nodes, path, then the ends over them
         self.layer(*self._drawn, start, goal, trace, *self._arms)
         self.invalidate()
-
-
-def _pose(q: np.ndarray) -> str:
-    """A configuration (radians) in words: its angles in degrees, 0 to 360."""
-    d = np.degrees(np.mod(np.asarray(q, dtype=float), TWO_PI))
-    return f"({d[0]:.0f}, {d[1]:.0f}) deg"
 
 
 def roadmap_explorer(
