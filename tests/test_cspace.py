@@ -8,6 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from course_lib import Arm, Circle, CSpace, Rectangle, Workspace, build_cspace
+from course_lib._constants import CONTACT_RTOL
 from course_lib.cspace import MAX_CELLS, collides
 
 # ---- an independent, scalar implementation of the collision test -------------------------
@@ -56,15 +57,27 @@ def slow_hits_circle(p, q, c):
     return math.hypot(x - c.center[0], y - c.center[1]) <= c.radius
 
 
+def _widened(*coordinates):
+    """The documented contact rule (course_lib.geometry): a shape, and the box, widened by
+    CONTACT_RTOL times its scale, so that an exact contact is not decided by round-off."""
+    return CONTACT_RTOL * max([1.0] + [abs(c) for c in coordinates])
+
+
 def slow_collides(arm, ws, a, b):
     base = arm.base
     elbow = (base[0] + arm.l1 * math.cos(a), base[1] + arm.l1 * math.sin(a))
     tip = (elbow[0] + arm.l2 * math.cos(a - b), elbow[1] + arm.l2 * math.sin(a - b))
     xmin, xmax, ymin, ymax = ws.bounds
+    t = _widened(*ws.bounds)
     for z in (base, elbow, tip):
-        if not (xmin <= z[0] <= xmax and ymin <= z[1] <= ymax):
+        if not (xmin - t <= z[0] <= xmax + t and ymin - t <= z[1] <= ymax + t):
             return True
     for ob in ws.obstacles:
+        if isinstance(ob, Circle):
+            ob = Circle(ob.center, ob.radius + _widened(*ob.center, ob.radius))
+        else:
+            t = _widened(ob.xmin, ob.xmax, ob.ymin, ob.ymax)
+            ob = Rectangle(ob.xmin - t, ob.xmax + t, ob.ymin - t, ob.ymax + t)
         for p, q in ((base, elbow), (elbow, tip)):
             hit = slow_hits_circle(p, q, ob) if isinstance(ob, Circle) else slow_hits_rect(p, q, ob)
             if hit:
