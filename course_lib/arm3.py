@@ -34,6 +34,7 @@ from ._validate import (
     position,
     readonly,
 )
+from .cspace import _SampleGrid
 from .geometry import Workspace
 from .kinematics import Arm
 
@@ -189,7 +190,7 @@ def collides3(arm: Arm3, workspace: Workspace, q: ArrayLike) -> NDArray[np.bool_
 
 
 @dataclass(frozen=True, eq=False)
-class CSpace3:
+class CSpace3(_SampleGrid):
     """The sampled C-space of a three-link arm.
 
     Attributes
@@ -235,16 +236,6 @@ class CSpace3:
         instance("arm", self.arm, Arm3)
         instance("workspace", self.workspace, Workspace)
 
-    @property
-    def n(self) -> int:
-        """Samples per joint."""
-        return self.occupied.shape[0]
-
-    @property
-    def step(self) -> float:
-        """Grid spacing, radians."""
-        return TWO_PI / self.n
-
     def cell_of(self, q: ArrayLike) -> tuple[int, int, int]:
         """Indices of the nearest sample to one configuration (angles modulo 2*pi).
 
@@ -257,7 +248,7 @@ class CSpace3:
         q = _configs("q", q)
         if q.shape != (3,):
             raise ValueError(f"q must be one configuration, shape (3,), got {q.shape}")
-        k = np.rint(np.mod(q, TWO_PI) / self.step).astype(np.intp) % self.n
+        k = self._nearest(q)
         return int(k[0]), int(k[1]), int(k[2])
 
     def q_of(self, cells: ArrayLike) -> NDArray[np.float64]:

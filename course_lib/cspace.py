@@ -63,8 +63,33 @@ def grid_size(resolution_deg: float) -> int:
     return n
 
 
+class _SampleGrid:
+    """What every sampled C-space shares: ``N`` samples per joint at ``m * 2*pi/N``, a torus.
+
+    The base of :class:`CSpace` and of the three-link :class:`~course_lib.arm3.CSpace3`, so
+    that the grid's spacing and its nearest-sample rule are written once. A subclass has an
+    ``occupied`` array with ``N`` samples along every axis.
+    """
+
+    occupied: NDArray[np.bool_]
+
+    @property
+    def n(self) -> int:
+        """Samples per joint."""
+        return self.occupied.shape[0]
+
+    @property
+    def step(self) -> float:
+        """Grid spacing in radians."""
+        return TWO_PI / self.n
+
+    def _nearest(self, q: NDArray[np.float64]) -> NDArray[np.intp]:
+        """The index of the nearest sample to every angle of ``q`` (radians, modulo 2*pi)."""
+        return np.rint(np.mod(q, TWO_PI) / self.step).astype(np.intp) % self.n
+
+
 @dataclass(frozen=True, eq=False)
-class CSpace:
+class CSpace(_SampleGrid):
     """A sampled configuration space.
 
     Attributes
@@ -170,16 +195,6 @@ class CSpace:
             workspace=workspace if workspace is not None else Workspace(),
         )
 
-    @property
-    def n(self) -> int:
-        """Samples per joint."""
-        return self.occupied.shape[0]
-
-    @property
-    def step(self) -> float:
-        """Grid spacing in radians."""
-        return TWO_PI / self.n
-
     def cell_of(self, q: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """Indices ``(i, j)`` of the nearest sample to ``q = (alpha, beta)``, modulo 2*pi.
 
@@ -192,8 +207,7 @@ class CSpace:
         >>> [int(k) for k in cs.cell_of([np.radians(359), np.radians(14)])]
         [0, 1]
         """
-        q = configurations("q", q)
-        k = np.rint(np.mod(q, TWO_PI) / self.step).astype(np.intp) % self.n
+        k = self._nearest(configurations("q", q))
         return k[..., 0], k[..., 1]
 
     def q_of(self, i: ArrayLike, j: ArrayLike) -> NDArray[np.float64]:
