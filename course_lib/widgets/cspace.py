@@ -409,11 +409,15 @@ def cspace_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     Parameters
     ----------
     scenario : Scenario, optional
-        Default :data:`course_lib.scenarios.DEFAULT`.
+        Where the controls start: the links (the base stays), the obstacles, the
+        resolution, and the pose of the scenario's start, or (90, 90) deg when the start is
+        out of reach. Default :data:`course_lib.scenarios.DEFAULT`.
 
     Returns
     -------
     Explorer
+        ``w.scenario`` is that scenario with the arm, the obstacles and the resolution as
+        they are set now; ``w.cs`` is the C-space shown.
 
     Examples
     --------

@@ -271,11 +271,14 @@ def field_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     Parameters
     ----------
     scenario : Scenario, optional
-        Default :data:`course_lib.scenarios.DEFAULT`.
+        The C-space grid and the goal of the potential, and the gains, ``rho0`` and the
+        aggregation the controls start from. Default :data:`course_lib.scenarios.DEFAULT`.
 
     Returns
     -------
     Explorer
+        ``w.cs`` is the C-space grid of the potential, ``w.contour_levels`` the contour
+        levels drawn (shares of the cut).
 
     Examples
     --------

@@ -250,18 +250,24 @@ def descent_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     Parameters
     ----------
     scenario : Scenario, optional
-        Default :data:`course_lib.scenarios.DEFAULT`.
+        The arm, the room and the C-space grid, and where the controls start: the start
+        and goal with their elbows, the gains, ``rho0`` and the step (its ``aggregate``
+        stays). Default :data:`course_lib.scenarios.DEFAULT`.
 
     Returns
     -------
     Explorer
-        ``w.result`` is the last :class:`~course_lib.result.PlanResult`.
+        ``w.result`` is the last descent's :class:`~course_lib.result.PlanResult`, its
+        ``status`` the outcome the status line gives.
 
     Examples
     --------
     >>> w = descent_explorer()
-    >>> w.message.startswith("descent:")
-    True
+    >>> w.result.status
+    'reached'
+    >>> w.set_values(step_deg=0.0)  # no step, no descent: the status line says why
+    >>> w.ok, w.message
+    (False, 'A step of 0 goes nowhere: make the step positive.')
     """
     return _DescentExplorer(_scenario(scenario))
 
@@ -391,17 +397,21 @@ def wavefront_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
     Parameters
     ----------
     scenario : Scenario, optional
-        Default :data:`course_lib.scenarios.DEFAULT`.
+        The arm, the room and the C-space grid the waves spread over, and the start and
+        goal with their elbows the controls start from. Default
+        :data:`course_lib.scenarios.DEFAULT`.
 
     Returns
     -------
     Explorer
-        ``w.result`` is the last :class:`~course_lib.result.PlanResult`.
+        ``w.result`` is the last walk down the waves, a
+        :class:`~course_lib.result.PlanResult` (``reached`` False when the wave never
+        reaches the start).
 
     Examples
     --------
     >>> w = wavefront_explorer()
-    >>> w.message.startswith("wave-front: reached")
-    True
+    >>> w.message.startswith("wave-front: reached"), w.result.reached
+    (True, True)
     """
     return _WavefrontExplorer(_scenario(scenario))
