@@ -308,6 +308,22 @@ def test_draw_basin_map_colours_each_outcome():
     plt.close(fig)
 
 
+@pytest.mark.parametrize(
+    ("draw", "name"),
+    [
+        (lambda cs, g: P.draw_wavefront(np.full(g, 1), cs), "labels"),
+        (lambda cs, g: P.draw_field(np.zeros(g), cs), "potential"),
+        (lambda cs, g: P.draw_basin_map(np.full(g, "reached"), cs), "outcomes"),
+    ],
+)
+def test_every_grid_drawn_over_a_cspace_must_have_its_shape(draw, name):
+    cs = CSpace.from_occupancy(np.eye(4, dtype=bool))
+    for shape in [(3, 3), (4, 5), (5, 4)]:
+        with pytest.raises(ValueError) as info:
+            draw(cs, shape)
+        assert str(info.value) == f"{name} has shape {shape} but the C-space grid is (4, 4)"
+
+
 # --------------------------------------------------------------------------- bad input
 
 

@@ -52,6 +52,21 @@ def _need(name: str, value: Any, kind: type | tuple[type, ...]) -> Any:
     return instance(name, value, kind)
 
 
+def _on_grid(name: str, shape: tuple[int, ...], cspace: CSpace) -> None:
+    """A ``ValueError`` naming ``name`` unless ``shape`` is the C-space grid's ``(N, N)``.
+
+    The one rule for every grid drawn over a C-space (labels, a potential, outcomes).
+
+    >>> _on_grid("labels", (3, 3), CSpace.from_occupancy([[0, 1], [1, 0]]))
+    Traceback (most recent call last):
+    ...
+    ValueError: labels has shape (3, 3) but the C-space grid is (2, 2)
+    """
+    grid = cspace.occupied.shape
+    if shape != grid:
+        raise ValueError(f"{name} has shape {shape} but the C-space grid is {grid}")
+
+
 def _colour(name: str, value: Any, *, none: bool = False) -> Any:
     """``value`` when matplotlib takes it as a colour (``None`` too when ``none``).
 

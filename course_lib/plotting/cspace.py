@@ -28,6 +28,7 @@ from ._style import (
     _legend_below,
     _need,
     _new_axes,
+    _on_grid,
     _patch_legend,
     _style_cspace_axes,
 )
@@ -131,8 +132,7 @@ def draw_basin_map(
     _flags(legend=legend)
     names = list(BASIN_COLORS)
     out = np.asarray(outcomes)
-    if out.shape != cspace.occupied.shape:
-        raise ValueError(f"outcomes must have shape {cspace.occupied.shape}, got {out.shape}")
+    _on_grid("outcomes", out.shape, cspace)
     unknown = set(np.unique(out)) - set(names)
     if unknown:
         raise ValueError(f"unknown outcomes {sorted(unknown)}; expected some of {names}")
@@ -237,10 +237,7 @@ def draw_wavefront(
     g = _wave_labels(labels)
     _flags(colorbar=colorbar, legend=legend)
     _cmap("cmap", cmap)
-    if g.shape != cspace.occupied.shape:
-        raise ValueError(
-            f"labels has shape {g.shape} but the C-space grid is {cspace.occupied.shape}"
-        )
+    _on_grid("labels", g.shape, cspace)
     ax = _new_axes(ax)
     background, waves = wavefront_layers(g)
     bg = ax.imshow(

@@ -20,6 +20,7 @@ from ._style import (
     _flags,
     _need,
     _new_axes,
+    _on_grid,
     _style_cspace_axes,
 )
 
@@ -151,10 +152,7 @@ def draw_field(
     z = _potential(potential)
     _flags(colorbar=colorbar, filled=filled)
     _cmap("cmap", cmap)
-    if z.shape != cspace.occupied.shape:
-        raise ValueError(
-            f"potential has shape {z.shape} but the C-space grid is {cspace.occupied.shape}"
-        )
+    _on_grid("potential", z.shape, cspace)
     z, ceiling = clip_potential(z, clip)
     n = z.shape[0]
     if stride is None:
