@@ -84,7 +84,7 @@ import re
 import shutil
 import sys
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -405,17 +405,21 @@ def _inside(path: Path, folder: Path) -> bool:
     return key is not None and any(_file_key(p) == key for p in (path, *path.parents))
 
 
+def _first_folder(out: Path, target: Path, test: Callable[[Path], bool]) -> Path | None:
+    """The outermost folder between ``out`` and ``target`` (both left out) that passes ``test``."""
+    rel = target.relative_to(out)
+    folders = (out.joinpath(*rel.parts[:k]) for k in range(1, len(rel.parts)))
+    return next((folder for folder in folders if test(folder)), None)
+
+
 def _links_in_out(out: Path, targets: list[Path]) -> list[str]:
     """The links to folders under ``out`` that a target would be written through."""
     problems = []
     for target in targets:
-        rel = target.relative_to(out)
-        for k in range(1, len(rel.parts)):
-            parent = out.joinpath(*rel.parts[:k])
-            if parent.is_symlink():
-                broken = "" if parent.exists() else " (a broken link)"
-                problems.append(f"{parent} -> {os.readlink(parent)}{broken}")
-                break
+        link = _first_folder(out, target, Path.is_symlink)
+        if link is not None:
+            broken = "" if link.exists() else " (a broken link)"
+            problems.append(f"{link} -> {os.readlink(link)}{broken}")
     return list(dict.fromkeys(problems))
 
 
@@ -423,15 +427,11 @@ def _conflicts(out: Path, targets: list[Path]) -> list[str]:
     """Paths under ``out`` that are in the way of a target (a file where a folder must go...)."""
     problems = []
     for target in targets:
-        rel = target.relative_to(out)
-        for k in range(1, len(rel.parts)):
-            parent = out.joinpath(*rel.parts[:k])
-            if parent.exists() and not parent.is_dir():
-                problems.append(f"{parent} is a file, but {target} needs it to be a folder")
-                break
-        else:
-            if target.is_dir():
-                problems.append(f"{target} is a folder, not a notebook")
+        file = _first_folder(out, target, lambda p: p.exists() and not p.is_dir())
+        if file is not None:
+            problems.append(f"{file} is a file, but {target} needs it to be a folder")
+        elif target.is_dir():
+            problems.append(f"{target} is a folder, not a notebook")
     return list(dict.fromkeys(problems))
 
 
