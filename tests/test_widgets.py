@@ -374,6 +374,24 @@ def test_descent_explorer_zero_step_then_recovers():
     _healthy(w)
 
 
+def test_descent_and_field_explorers_share_their_gain_controls():
+    """From one scenario the two explorers' zeta, eta and rho0 sliders run alike: 0 to four
+    times the scenario's value in 200 steps; a rho0 of 0 is the same sentence in both."""
+    sc = SC.with_(zeta=2.0, eta=0.05)
+    d, f = widgets.descent_explorer(sc), widgets.field_explorer(sc)
+    for name, start in (("zeta", 2.0), ("eta", 0.05), ("rho0_deg", np.degrees(sc.rho0))):
+        a, b = d.controls[name], f.controls[name]
+        assert a.description == b.description and a.readout_format == b.readout_format
+        assert a.value == b.value == pytest.approx(start), name
+        assert a.min == b.min == 0.0, name
+        assert a.max == b.max == pytest.approx(4 * start), name
+        assert a.step == b.step == pytest.approx(4 * start / 200), name
+    d.set_values(rho0_deg=0.0)
+    f.set_values(rho0_deg=0.0)
+    assert not d.ok and not f.ok
+    assert d.message == f.message and "rho0 must be positive" in d.message
+
+
 def test_descent_explorer_local_minimum_is_reported():
     lm = scenarios.LOCAL_MINIMUM
     w = widgets.descent_explorer(lm)

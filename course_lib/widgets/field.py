@@ -23,7 +23,8 @@ from mpl_toolkits.mplot3d import Axes3D, proj3d
 from .. import plotting as P
 from .. import scenarios
 from ..kinematics import UnreachableError
-from ._base import Explorer, Problem, _degrees, _memo, _new_figure, _scenario, _slider, _toggle
+from ._base import Explorer, Problem, _degrees, _memo, _new_figure, _scenario, _toggle
+from ._gains import gain_controls, gains
 
 __all__ = ["field_explorer"]
 
@@ -32,17 +33,6 @@ LEVELS = np.linspace(0.0, 1.0, 13)[1:]
 
 #: Samples per side drawn: the surface and the contours (fast to draw, and enough to see).
 SURFACE_SAMPLES, CONTOUR_SAMPLES = 25, 60
-
-
-def _gain_slider(name: str, value: float, *, fmt: str = ".3g") -> object:
-    top = 4.0 * value if value > 0 else 1.0
-    return _slider(name, value, 0.0, top, top / 200, fmt=fmt)
-
-
-def _rho0(rho0_deg: float) -> float:
-    if not rho0_deg > 0:
-        raise Problem("rho0 must be positive: it is the distance within which obstacles repel.")
-    return float(np.radians(rho0_deg))
 
 
 def _contour_paths(x: np.ndarray, y: np.ndarray, z: np.ndarray, levels: np.ndarray) -> list[Path]:
@@ -141,9 +131,7 @@ class _FieldExplorer(Explorer):
         except UnreachableError:
             self.goal = None  # reported by every update
         controls = {
-            "zeta": _gain_slider("zeta", scenario.zeta),
-            "eta": _gain_slider("eta", scenario.eta),
-            "rho0_deg": _gain_slider("rho0 (deg)", float(np.degrees(scenario.rho0)), fmt=".1f"),
+            **gain_controls(scenario),
             "aggregate": _toggle("aggregate", ["max", "sum"], scenario.aggregate),
         }
         fig = _new_figure(11.0, 4.6)
@@ -229,12 +217,7 @@ class _FieldExplorer(Explorer):
                 f"The scenario's goal ({x:.1f}, {y:.1f}) is out of the arm's reach ({lo:g} to "
                 f"{hi:g} from the base): there is no goal configuration to attract the arm."
             )
-        task = self.scenario.with_(
-            zeta=self.value("zeta"),
-            eta=self.value("eta"),
-            rho0=_rho0(self.value("rho0_deg")),
-            aggregate=self.value("aggregate"),
-        )
+        task = self.scenario.with_(**gains(self), aggregate=self.value("aggregate"))
         u = self.potential(task)
         z, top = P.clip_potential(u)
         rel = z / top  # 0 .. 1: the frame and the colour bar never change

@@ -30,7 +30,7 @@ from ._base import (
     _slider,
     _toggle,
 )
-from .field import _gain_slider, _rho0
+from ._gains import gain_controls, gain_slider, gains
 
 __all__ = ["descent_explorer", "wavefront_explorer"]
 
@@ -203,10 +203,8 @@ class _PlannerExplorer(Explorer):
 class _DescentExplorer(_PlannerExplorer):
     def __init__(self, scenario: scenarios.Scenario):
         extra = {
-            "zeta": _gain_slider("zeta", scenario.zeta),
-            "eta": _gain_slider("eta", scenario.eta),
-            "rho0_deg": _gain_slider("rho0 (deg)", float(np.degrees(scenario.rho0)), fmt=".1f"),
-            "step_deg": _gain_slider("step (deg)", float(np.degrees(scenario.step)), fmt=".2f"),
+            **gain_controls(scenario),
+            "step_deg": gain_slider("step (deg)", float(np.degrees(scenario.step)), fmt=".2f"),
         }
         controls, fig = self._setup(scenario, extra)
         super().__init__(controls, fig, columns=self._columns(extra), dynamic=self._path_artists())
@@ -226,9 +224,7 @@ class _DescentExplorer(_PlannerExplorer):
         task = self.scenario.with_(
             goal=(self.value("goal_x"), self.value("goal_y")),
             goal_elbow=self.value("goal_elbow"),
-            zeta=self.value("zeta"),
-            eta=self.value("eta"),
-            rho0=_rho0(self.value("rho0_deg")),
+            **gains(self),
         )
         field = task.field(self.cs)  # cached by the scenarios module
         result = gradient_descent(field, start, step)
