@@ -588,11 +588,9 @@ class Explorer(W.VBox):
         self.compositor.draw()
 
     def lay_out(self) -> None:
-        """Lay the figure out now (constrained layout), then fix the positions.
-
-        Called before the first update by explorers whose tick labels change later: they
-        first set their widest plausible values (a colour bar's range, say), so the layout
-        leaves room for them, and no later change runs a layout pass."""
+        """Lay the figure out now, then fix the positions: for explorers whose tick labels
+        change later, called once they show their widest values. See
+        :meth:`Compositor.lay_out`."""
         self.compositor.lay_out()
 
     def png(self) -> bytes:
