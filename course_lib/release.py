@@ -78,19 +78,30 @@ from __future__ import annotations
 
 import argparse
 import copy
-import errno
 import os
 import re
 import shutil
 import sys
-import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
 from nbformat import NotebookNode
 
+from ._files import (
+    PublishError,
+    file_key,
+    inside,
+    links_in_out,
+    nearest_existing,
+    paths_in_the_way,
+    publish,
+    real_path,
+    scratch,
+    unwritable_folders,
+    write_new_file,
+)
 from ._validate import instance, integer
 
 __all__ = ["release_notebook", "ReleaseError", "ReleaseStats", "main", "CODE_STUB", "TEXT_STUB"]
@@ -344,13 +355,13 @@ def _notebooks(source: Path, out: Path) -> tuple[list[tuple[Path, Path]], list[s
     seen: set[Path] = set()
 
     def walk(folder: Path, rel: Path) -> None:
-        real = _real(folder)
+        real = real_path(folder)
         if real in seen:
             notes.append(f"skipped {folder}: a link to a folder already searched ({real})")
             return
         seen.add(real)
-        if rel.parts and (_inside(real, out) or _inside(out, real)):
-            where = "is inside" if _inside(real, out) else "contains"
+        if rel.parts and (inside(real, out) or inside(out, real)):
+            where = "is inside" if inside(real, out) else "contains"
             problems.append(f"{folder} -> {real}, which {where} OUT_DIR")
             return
         for entry in sorted(folder.iterdir(), key=lambda e: e.name):
@@ -359,8 +370,8 @@ def _notebooks(source: Path, out: Path) -> tuple[list[tuple[Path, Path]], list[s
             if entry.is_dir():  # follows a link to a folder
                 walk(entry, rel / entry.name)
             elif entry.name.endswith(".ipynb") and entry.is_file():
-                if entry.is_symlink() and _inside(_real(entry), out):
-                    problems.append(f"{entry} -> {_real(entry)}, which is inside OUT_DIR")
+                if entry.is_symlink() and inside(real_path(entry), out):
+                    problems.append(f"{entry} -> {real_path(entry)}, which is inside OUT_DIR")
                 else:
                     found.append((entry, rel / entry.name))
             elif entry.name.endswith(".ipynb"):
@@ -375,237 +386,10 @@ def _error(message: str) -> int:
     return 1
 
 
-def _real(path: Path) -> Path:
-    """``path`` with every link resolved; a link loop is left as it is (not an error here)."""
-    try:
-        return path.resolve()
-    except (OSError, RuntimeError):  # RuntimeError: Python < 3.13 on a symlink loop
-        return Path(os.path.abspath(path))
-
-
-def _file_key(path: Path) -> tuple[int, int] | None:
-    """The device and inode of what ``path`` leads to, or None if it leads nowhere."""
-    try:
-        st = os.stat(path)
-    except (OSError, ValueError):
-        return None
-    return st.st_dev, st.st_ino
-
-
-def _inside(path: Path, folder: Path) -> bool:
-    """Whether ``path`` is ``folder`` or lies inside it.
-
-    Folders are compared as files (device and inode), not by name, where they exist: on a
-    case-insensitive file system ``Notes`` is ``notes``, and a folder mounted twice is one
-    folder. ``path`` should be resolved, so that its parents are the folders above it.
-    """
-    if path == folder or path.is_relative_to(folder):
-        return True
-    key = _file_key(folder)
-    return key is not None and any(_file_key(p) == key for p in (path, *path.parents))
-
-
-def _first_folder(out: Path, target: Path, test: Callable[[Path], bool]) -> Path | None:
-    """The outermost folder between ``out`` and ``target`` (both left out) that passes ``test``."""
-    rel = target.relative_to(out)
-    folders = (out.joinpath(*rel.parts[:k]) for k in range(1, len(rel.parts)))
-    return next((folder for folder in folders if test(folder)), None)
-
-
-def _links_in_out(out: Path, targets: list[Path]) -> list[str]:
-    """The links to folders under ``out`` that a target would be written through."""
-    problems = []
-    for target in targets:
-        link = _first_folder(out, target, Path.is_symlink)
-        if link is not None:
-            broken = "" if link.exists() else " (a broken link)"
-            problems.append(f"{link} -> {os.readlink(link)}{broken}")
-    return list(dict.fromkeys(problems))
-
-
-def _conflicts(out: Path, targets: list[Path]) -> list[str]:
-    """Paths under ``out`` that are in the way of a target (a file where a folder must go...)."""
-    problems = []
-    for target in targets:
-        file = _first_folder(out, target, lambda p: p.exists() and not p.is_dir())
-        if file is not None:
-            problems.append(f"{file} is a file, but {target} needs it to be a folder")
-        elif target.is_dir():
-            problems.append(f"{target} is a folder, not a notebook")
-    return list(dict.fromkeys(problems))
-
-
-def _unwritable(out: Path, targets: list[Path]) -> list[str]:
-    """The existing folders a target (or its new folders) would be made in but cannot be."""
-    folders = set()
-    for target in targets:
-        folder = target.parent
-        while not folder.exists() and folder != folder.parent:
-            folder = folder.parent
-        folders.add(folder)
-    return [str(f) for f in sorted(folders) if not os.access(f, os.W_OK | os.X_OK)]
-
-
-_TMP_MARK = ".course-release-incomplete"
-
-
-def _scratch(out: Path) -> Path:
-    """A fresh, private temporary folder beside ``out``.
-
-    It is made inside ``out`` instead when ``out`` is a mount point (a rename works only
-    within one file system) or when the folder above ``out`` may not be written to.
-
-    Leftovers of a killed earlier run, beside ``out`` or inside it (recognised by their name
-    and marker file), are removed first.
-    """
-    parent = out.parent
-    while not parent.is_dir() and parent != parent.parent:  # OUT's folder may not exist yet
-        parent = parent.parent
-    prefix = f".{out.name}.course-release-"
-    leftovers = []
-    for folder, start in ((parent, prefix), (out, ".course-release-")):
-        try:
-            leftovers += [e for e in folder.iterdir() if e.name.startswith(start)]
-        except OSError:  # OUT not made yet, or a folder we may not list
-            pass
-    for old in leftovers:
-        if old.is_dir() and not old.is_symlink() and (old / _TMP_MARK).is_file():
-            shutil.rmtree(old, ignore_errors=True)
-    if out.is_dir() and os.stat(out).st_dev != os.stat(parent).st_dev:
-        tmp = Path(tempfile.mkdtemp(prefix=".course-release-", dir=out))  # a mount point
-    else:
-        try:  # private (0700) until published
-            tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
-        except PermissionError:
-            if not out.is_dir():
-                raise
-            # OUT's folder is not ours to write in, OUT is: the same file system, inside it
-            tmp = Path(tempfile.mkdtemp(prefix=".course-release-", dir=out))
-    try:
-        (tmp / _TMP_MARK).write_text("an unfinished course-release; safe to delete\n")
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return tmp
-
-
-def _real_folders(root: Path, rel: Path) -> list[Path]:
-    """Make the folders ``root / rel`` one level at a time; returns those it made.
-
-    Raises ``OSError`` where a link (wherever it leads) or a file is on the way: nothing is
-    ever written through a link.
-    """
-    made = []
-    folder = root
-    for part in rel.parts:
-        folder = folder / part
-        if folder.is_symlink():
-            raise OSError(errno.ELOOP, "a link where a real folder must be", str(folder))
-        if not folder.is_dir():
-            folder.mkdir()  # FileExistsError for a file
-            made.append(folder)
-    return made
-
-
-#: a new file only, never through a link at its name
-_NEW_FILE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
-_NEW_FILE |= getattr(
-    os, "O_BINARY", 0
-)  # Windows: Python translates the newlines, not the C library
-
-
 def _write_notebook(root: Path, rel: Path, nb: NotebookNode) -> None:
     """Write one notebook to the new file ``root / rel``, in real folders only."""
     text = nbformat.writes(nb)
-    _real_folders(root, rel.parent)
-    with open(os.open(root / rel, _NEW_FILE, 0o666), "w", encoding="utf-8") as fh:
-        fh.write(text if text.endswith("\n") else text + "\n")
-        fh.flush()
-        os.fsync(fh.fileno())
-
-
-class _PublishError(OSError):
-    """A rename into OUT failed; ``undone`` says whether the earlier ones were undone."""
-
-    def __init__(self, cause: OSError, undone: bool) -> None:
-        super().__init__(str(cause))
-        self.undone = undone
-
-
-def _keep(path: Path, copy_at: Path) -> None:
-    """Keep what ``path`` is (a file or a link, not followed) at ``copy_at`` too.
-
-    A second name for the same file where the file system allows it, else a copy.
-    """
-    try:
-        os.link(path, copy_at, follow_symlinks=False)
-    except (OSError, NotImplementedError):
-        shutil.copy2(path, copy_at, follow_symlinks=False)
-
-
-def _publish(tmp: Path, out: Path, rels: list[Path]) -> None:
-    """Move the finished notebooks from ``tmp`` into ``out``, one atomic rename each.
-
-    When ``out`` does not exist yet, the whole folder is renamed into place at once (after
-    taking a folder's usual mode). Otherwise each notebook is renamed into real folders of
-    ``out`` (``os.replace`` replaces a link at the target by the file; it never writes
-    through it); the file it replaces is first kept in ``tmp``, so that when a rename fails,
-    the ones made so far are undone and ``out`` is left as it was.
-    """
-    if not os.path.lexists(out):
-        missing = [p for p in out.parents if not os.path.lexists(p)]
-        try:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            (tmp / _TMP_MARK).unlink()
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o777 & ~umask)  # mkdtemp made it private; OUT gets the usual mode
-            os.replace(tmp, out)
-        except OSError:
-            for folder in missing:  # innermost first: the folders made for OUT go too
-                try:
-                    folder.rmdir()
-                except OSError:
-                    pass
-            raise
-        return
-    replaced = Path(".replaced")  # no notebook's path starts with a dot
-    done: list[tuple[Path, Path | None]] = []
-    made: list[Path] = []
-    try:
-        for rel in rels:
-            target = out / rel
-            made += _real_folders(out, rel.parent)
-            old = None
-            if os.path.lexists(target):
-                _real_folders(tmp, replaced / rel.parent)
-                old = tmp / replaced / rel
-                _keep(target, old)
-            done.append((target, old))
-            os.replace(tmp / rel, target)  # the target is never missing, not even killed here
-    except OSError as exc:
-        undone = True
-        for target, old in reversed(done):
-            try:
-                if old is None:
-                    target.unlink(missing_ok=True)
-                else:
-                    os.replace(old, target)
-            except OSError:
-                undone = False
-        for folder in reversed(made):
-            try:
-                folder.rmdir()
-            except OSError:
-                undone = False
-        raise _PublishError(exc, undone) from exc
-
-
-def _nearest_existing(path: Path) -> Path:
-    """``path`` or the closest of its parents that exists (as a link or anything else)."""
-    while not os.path.lexists(path) and path != path.parent:
-        path = path.parent
-    return path
+    write_new_file(root, rel, text if text.endswith("\n") else text + "\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -667,26 +451,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _error(f"OUT_DIR {str(out)!r} exists and is not a folder")
     if out.is_symlink() and not out.exists():
         return _error(f"OUT_DIR {str(out)!r} is a broken link; remove it or give a folder")
-    above = _nearest_existing(out)
+    above = nearest_existing(out)
     if not above.is_dir():
         what = "a broken link" if above.is_symlink() and not above.exists() else "a file"
         return _error(
             f"OUT_DIR {str(out)!r} cannot be made: {str(above)!r} is {what}, not a folder. "
             "Give a folder that exists or can be made."
         )
-    src_real, out_real = _real(source), _real(out)
-    if _inside(out_real, src_real) and _inside(src_real, out_real):
+    src_real, out_real = real_path(source), real_path(out)
+    if inside(out_real, src_real) and inside(src_real, out_real):
         return _error(
             "OUT_DIR is SOURCE_DIR; the student versions would overwrite the solutions. "
             "Give another folder."
         )
-    if _inside(src_real, out_real):
+    if inside(src_real, out_real):
         return _error(
             f"OUT_DIR {str(out)!r} contains SOURCE_DIR {str(source)!r}: the student versions "
             "would be written among the instructor's files. Give a folder outside it, e.g. "
             f"{str(out / 'student')!r}."
         )
-    if _inside(out_real, src_real):
+    if inside(out_real, src_real):
         return _error(
             f"OUT_DIR {str(out)!r} is inside SOURCE_DIR {str(source)!r}: the student versions "
             "would sit beside the solutions (and be released again next time). Give a folder "
@@ -733,11 +517,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"all but one notebook lost. Nothing was written. Rename them:\n  {listed}"
         )
     targets = [out / rel for rel in rels]
-    sources = {_file_key(path) for path, _ in found}
+    sources = {file_key(path) for path, _ in found}
     into_source = [
-        f"{t} -> {_real(t)}"
+        f"{t} -> {real_path(t)}"
         for t in targets
-        if _inside(_real(t), src_real) or (os.path.lexists(t) and _file_key(t) in sources)
+        if inside(real_path(t), src_real) or (os.path.lexists(t) and file_key(t) in sources)
     ]
     if into_source:
         listed = "\n  ".join(into_source)
@@ -746,7 +530,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"or onto a source notebook; writing there would destroy the solutions. Nothing "
             f"was written (not even with --force). Remove the links:\n  {listed}"
         )
-    links = _links_in_out(out, targets)
+    links = links_in_out(out, targets)
     if links:
         listed = "\n  ".join(links)
         return _error(
@@ -755,11 +539,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"written (not even with --force). Remove the links (the folders will be made):"
             f"\n  {listed}"
         )
-    conflicts = _conflicts(out, targets)
+    conflicts = paths_in_the_way(out, targets)
     if conflicts:
         listed = "\n  ".join(conflicts)
         return _error(f"paths in OUT_DIR are in the way; nothing was written:\n  {listed}")
-    unwritable = _unwritable(out, targets)
+    unwritable = unwritable_folders(out, targets)
     if unwritable:
         listed = "\n  ".join(unwritable)
         return _error(
@@ -775,7 +559,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
 
     try:
-        tmp = _scratch(out)
+        tmp = scratch(out)
     except OSError as exc:
         return _error(f"cannot make a temporary folder beside OUT_DIR {str(out)!r}: {exc}")
     try:  # whatever happens, the temporary folder goes (after a whole rename it is OUT)
@@ -785,8 +569,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (OSError, ValueError) as exc:
             return _error(f"writing the student versions failed ({exc}); OUT_DIR was not changed")
         try:
-            _publish(tmp, out, rels)
-        except _PublishError as exc:
+            publish(tmp, out, rels)
+        except PublishError as exc:
             return _error(
                 f"moving the student versions into {out} failed ({exc}); "
                 + (
