@@ -246,6 +246,15 @@ def _drop_unused_attachments(cell: NotebookNode) -> None:
         del cell["attachments"]
 
 
+def _unmarked(where: str, region: str, kind: str) -> ReleaseError:
+    """The error for a ``region`` region in a cell that nbgrader's metadata does not mark as a
+    ``kind`` cell (nbgrader refuses such a notebook too)."""
+    return ReleaseError(
+        f"{where} has a {region} region but is not a {kind} cell; mark it with metadata "
+        f'{{"nbgrader": {{"{kind}": true, ...}}}} (nbgrader refuses it too)'
+    )
+
+
 def _release(nb: NotebookNode, name: str) -> tuple[NotebookNode, ReleaseStats]:
     nb = copy.deepcopy(nb)
     stats = ReleaseStats()
@@ -259,20 +268,12 @@ def _release(nb: NotebookNode, name: str) -> tuple[NotebookNode, ReleaseStats]:
             stub = CODE_STUB if cell.cell_type == "code" else TEXT_STUB
             source, solutions = _strip_regions(source, BEGIN_SOLUTION, END_SOLUTION, stub, where)
             if solutions and not is_solution:
-                raise ReleaseError(
-                    f"{where} has a solution region but is not a solution cell; mark it "
-                    'with metadata {"nbgrader": {"solution": true, ...}} (nbgrader refuses '
-                    "it too)"
-                )
+                raise _unmarked(where, "solution", "solution")
             if is_solution and not solutions:
                 source, solutions = stub, 1
             source, hidden = _strip_regions(source, BEGIN_HIDDEN, END_HIDDEN, None, where)
             if hidden and not is_grade:
-                raise ReleaseError(
-                    f"{where} has a hidden-test region but is not a grade cell; mark it "
-                    'with metadata {"nbgrader": {"grade": true, ...}} (nbgrader refuses '
-                    "it too)"
-                )
+                raise _unmarked(where, "hidden-test", "grade")
             stats.solutions += solutions
             stats.hidden_tests += hidden
             cell.source = source
