@@ -48,7 +48,10 @@ from .harness import (
     call,
     check,
     forbidding,
+    num,
     reference,
+    returned_none,
+    show,
 )
 
 __all__ = [
@@ -163,6 +166,30 @@ def with_note(body: Callable[[], str], note: Callable[[], str]) -> str:
     return text + note()
 
 
+def _graded_alone(
+    answer: Callable[..., Any], body: Callable[[], str], checks: Mapping[str, Callable[..., Any]]
+) -> str:
+    """Run ``body`` (the check of ``answer``, graded with the course's helpers lent); add the
+    :func:`helper_note` on the student's own helpers that ``answer`` uses to its pass message
+    or to its Fail.
+
+    ``checks`` maps a helper's name to its check, as :func:`check` makes it (its body is the
+    ``__wrapped__`` function :func:`helper_note` runs).
+
+    Examples
+    --------
+    >>> check_square = check("square")(lambda square: "your square is right.")
+    >>> def square(x):
+    ...     return x * x
+    >>> def area(side):
+    ...     return square(side)
+    >>> print(_graded_alone(area, lambda: "ok.", {"square": check_square}))
+    ok. (Graded with the course's square in place of yours, so this exercise counts on its own.)
+    """
+    bodies = {name: c.__wrapped__ for name, c in checks.items()}
+    return with_note(body, lambda: helper_note(answer, bodies))
+
+
 # ---------------------------------------------------------------------------------------
 # Hints that explain every answer
 # ---------------------------------------------------------------------------------------
@@ -204,6 +231,85 @@ def collect(
         w = where(case)
         out.append((case, convert(run(fn, fname, w, *args(case), **run_kwargs), w)))
     return out
+
+
+def _as_cells(value: Any, fname: str, where: str, what: str) -> list[tuple[int, int]]:
+    """What the student returned as a list of grid cells ``(i, j)``, or :class:`Fail`.
+
+    Examples
+    --------
+    >>> _as_cells([(1, 2), np.array([3, 4])], "descend_wave", "for the grid", "a list of cells")
+    [(1, 2), (3, 4)]
+    >>> try:
+    ...     _as_cells(None, "descend_wave", "for the grid", "a list of cells")
+    ... except Fail as exc:
+    ...     print(exc)
+    your descend_wave returned None for the grid; expected a list of cells. Did you forget `return`?
+    """
+    try:
+        return [(int(i), int(j)) for i, j in value]
+    except Exception:
+        raise Fail(
+            f"your {fname} returned {show(value)} {where}; expected {what}." + returned_none(value)
+        ) from None
+
+
+# ---------------------------------------------------------------------------------------
+# Inputs the answer may not change, numbers told apart
+# ---------------------------------------------------------------------------------------
+
+
+def _frozen(a: Any) -> NDArray:
+    """A read-only copy of ``a``: an answer that changes its input in place raises there.
+
+    >>> _frozen([1.0, 2.0]).flags.writeable
+    False
+    """
+    out = np.array(a, copy=True)
+    out.flags.writeable = False
+    return out
+
+
+def _inputs_kept(body: Callable[..., str]) -> Callable[..., str]:
+    """Wrap a check's body: a verdict caused by writing into a read-only input says so.
+
+    >>> def body(fn):
+    ...     raise Fail("your f raised ValueError: assignment destination is read-only.")
+    >>> try:
+    ...     _inputs_kept(body)(None)
+    ... except Fail as exc:
+    ...     print("work on a copy" in str(exc))
+    True
+    """
+
+    @functools.wraps(body)
+    def keeping(*args: Any, **kwargs: Any) -> str:
+        try:
+            return body(*args, **kwargs)
+        except Fail as exc:
+            if "read-only" not in str(exc) or "wrote into" in str(exc):
+                raise
+            raise Fail(
+                str(exc).rstrip(".") + ". The check hands your function read-only arrays, and "
+                "it wrote into one of its inputs: work on a copy (np.array(x)), never change "
+                "what you were given."
+            ) from None
+
+    return keeping
+
+
+def _apart(got: float, expected: float) -> tuple[str, str]:
+    """Both numbers with enough digits to tell them apart (as :func:`num` when it can).
+
+    >>> _apart(109.94, 109.9), _apart(2.0, 3.0)
+    (('109.94', '109.9'), ('2', '3'))
+    """
+    a, b = num(got), num(expected)
+    digits = 4
+    while a == b and digits < 17:
+        digits += 2
+        a, b = f"{got:.{digits}g}", f"{expected:.{digits}g}"
+    return a, b
 
 
 # ---------------------------------------------------------------------------------------

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from .._constants import TWO_PI
 from ..kinematics import Arm
-from .common import FORWARD_INVERSE, check, collect, matching_slip, run
+from .common import FORWARD_INVERSE, _frozen, _inputs_kept, check, collect, matching_slip, run
 from .harness import (
     Fail,
     arm_text,
@@ -27,59 +27,6 @@ from .harness import (
     show,
     vec,
 )
-
-
-def _frozen(a: Any) -> NDArray:
-    """A read-only copy of ``a``: an answer that changes its input in place raises there.
-
-    >>> _frozen([1.0, 2.0]).flags.writeable
-    False
-    """
-    out = np.array(a, copy=True)
-    out.flags.writeable = False
-    return out
-
-
-def _inputs_kept(body: Callable[..., str]) -> Callable[..., str]:
-    """Wrap a check's body: a verdict caused by writing into a read-only input says so.
-
-    >>> def body(fn):
-    ...     raise Fail("your f raised ValueError: assignment destination is read-only.")
-    >>> try:
-    ...     _inputs_kept(body)(None)
-    ... except Fail as exc:
-    ...     print("work on a copy" in str(exc))
-    True
-    """
-
-    @functools.wraps(body)
-    def keeping(*args: Any, **kwargs: Any) -> str:
-        try:
-            return body(*args, **kwargs)
-        except Fail as exc:
-            if "read-only" not in str(exc) or "wrote into" in str(exc):
-                raise
-            raise Fail(
-                str(exc).rstrip(".") + ". The check hands your function read-only arrays, and "
-                "it wrote into one of its inputs: work on a copy (np.array(x)), never change "
-                "what you were given."
-            ) from None
-
-    return keeping
-
-
-def _apart(got: float, expected: float) -> tuple[str, str]:
-    """Both numbers with enough digits to tell them apart (as :func:`num` when it can).
-
-    >>> _apart(109.94, 109.9), _apart(2.0, 3.0)
-    (('109.94', '109.9'), ('2', '3'))
-    """
-    a, b = num(got), num(expected)
-    digits = 4
-    while a == b and digits < 17:
-        digits += 2
-        a, b = f"{got:.{digits}g}", f"{expected:.{digits}g}"
-    return a, b
 
 
 def _tip(arm: Arm, alpha: Any, beta: Any) -> NDArray:

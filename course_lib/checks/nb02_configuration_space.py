@@ -13,7 +13,7 @@ from .._constants import TWO_PI
 from ..cspace import build_cspace, collides
 from ..geometry import Circle, Rectangle, Workspace, segment_in_box, segment_point_distance
 from ..kinematics import Arm
-from .common import COLLISION_TESTS, check, helper_note, run, with_note
+from .common import COLLISION_TESTS, _frozen, _graded_alone, _inputs_kept, check, run
 from .harness import (
     Fail,
     arm_text,
@@ -25,7 +25,6 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _frozen, _inputs_kept
 
 
 def _line_distance(p: NDArray, q: NDArray, c: NDArray) -> float:
@@ -163,6 +162,11 @@ _SEGMENT_FORBIDDEN = (*COLLISION_TESTS, "Workspace.segment_collides", "Rectangle
 _ARM_FORBIDDEN = ("course_lib.cspace:collides", "course_lib.cspace:build_cspace")
 
 
+def _set_up(arm: Arm | None, workspace: Workspace | None) -> tuple[Arm, Workspace]:
+    """An instructor's arm and workspace, or the check-only ones where none is given."""
+    return (_CS_ARM if arm is None else arm, _CS_WORKSPACE if workspace is None else workspace)
+
+
 def _arm_collides_reference(arm: Arm, workspace: Workspace, alpha: float, beta: float) -> bool:
     return bool(collides(arm, workspace, alpha, beta))
 
@@ -198,8 +202,7 @@ def check_arm_collides(
     ('failed', True)
     """
     need_function(arm_collides, "arm_collides")
-    arm = _CS_ARM if arm is None else arm
-    ws = _CS_WORKSPACE if workspace is None else workspace
+    arm, ws = _set_up(arm, workspace)
     configs = _collide_configs()
     for alpha, beta in configs:
         a, b = float(alpha), float(beta)
@@ -245,11 +248,11 @@ def check_coarse_cspace(
     ('failed', True)
     """
     need_function(coarse_cspace, "coarse_cspace")
-    arm = _CS_ARM if arm is None else arm
-    ws = _CS_WORKSPACE if workspace is None else workspace
-    return with_note(
+    arm, ws = _set_up(arm, workspace)
+    return _graded_alone(
+        coarse_cspace,
         lambda: _coarse_cspace(coarse_cspace, arm, ws),
-        lambda: helper_note(coarse_cspace, {"arm_collides": _check_arm_collides_body}),
+        {"arm_collides": check_arm_collides},
     )
 
 
@@ -273,10 +276,6 @@ def _touching(arm: Arm, ws: Workspace, res: float) -> NDArray[np.bool_]:
         build_cspace(arm, _grown(ws, e), res).occupied
         != build_cspace(arm, _grown(ws, -e), res).occupied
     )
-
-
-def _check_arm_collides_body(fn: Callable[..., Any]) -> str:
-    return check_arm_collides.__wrapped__(fn)
 
 
 def _coarse_cspace(coarse_cspace: Callable[..., Any], arm: Arm, ws: Workspace) -> str:

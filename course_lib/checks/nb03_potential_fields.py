@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._constants import TWO_PI
-from .common import as_number, check, helper_note, run, with_note
+from .common import _apart, _frozen, _graded_alone, _inputs_kept, as_number, check, run
 from .harness import (
     Fail,
     as_point,
@@ -21,7 +21,6 @@ from .harness import (
     num,
     vec,
 )
-from .nb01_kinematics import _apart, _frozen, _inputs_kept
 
 
 def _u_rep(q: NDArray, qk: NDArray, eta: float, rho0: float) -> float:
@@ -214,11 +213,10 @@ def check_repulsive_force(repulsive_force: Callable[..., Any]) -> str:
     ('failed', True)
     """
     need_function(repulsive_force, "repulsive_force")
-    return with_note(
+    return _graded_alone(
+        repulsive_force,
         lambda: _repulsive_force(repulsive_force),
-        lambda: helper_note(
-            repulsive_force, {"repulsive_potential": check_repulsive_potential.__wrapped__}
-        ),
+        {"repulsive_potential": check_repulsive_potential},
     )
 
 

@@ -13,7 +13,16 @@ from numpy.typing import ArrayLike, NDArray
 from .._constants import TWO_PI
 from ..cspace import CSpace
 from ..potential import PotentialField
-from .common import DESCENT, check, collect, helper_note, matching_slip, run, with_note
+from .common import (
+    DESCENT,
+    _frozen,
+    _graded_alone,
+    _inputs_kept,
+    check,
+    collect,
+    matching_slip,
+    run,
+)
 from .harness import (
     Fail,
     as_bool,
@@ -23,7 +32,6 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _frozen, _inputs_kept
 
 
 def _step_cases() -> list[tuple[str, NDArray, NDArray, float]]:
@@ -623,15 +631,10 @@ def check_descend(descend: Callable[..., Any]) -> str:
     ('failed', True)
     """
     need_function(descend, "descend")
-    return with_note(
+    return _graded_alone(
+        descend,
         lambda: _descend(descend),
-        lambda: helper_note(
-            descend,
-            {
-                "descent_step": check_descent_step.__wrapped__,
-                "is_local_minimum": check_is_local_minimum.__wrapped__,
-            },
-        ),
+        {"descent_step": check_descent_step, "is_local_minimum": check_is_local_minimum},
     )
 
 

@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..wavefront import wavefront_path
-from .common import MOORE, check, run, scenarios
+from .common import MOORE, _as_cells, _frozen, _inputs_kept, check, run, scenarios
 from .harness import (
     Fail,
     clean,
@@ -22,7 +22,6 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _frozen, _inputs_kept
 from .nb04_gradient_descent import _descend_fields
 
 
@@ -119,13 +118,7 @@ def check_grid_local_minima(grid_local_minima: Callable[..., Any]) -> str:
     for text, pot in grids:
         where = f"for {text}"
         value = run(grid_local_minima, "grid_local_minima", where, _frozen(pot))
-        try:
-            listed = [(int(i), int(j)) for i, j in value]
-        except Exception:
-            raise Fail(
-                f"your grid_local_minima returned {show(value)} {where}; expected a list of "
-                "cells (i, j)." + returned_none(value)
-            ) from None
+        listed = _as_cells(value, "grid_local_minima", where, "a list of cells (i, j)")
         got = set(listed)
         if len(got) != len(listed):
             twice = next(c for c in listed if listed.count(c) > 1)

@@ -13,14 +13,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .common import MOORE, WAVE, check, run, wave_labels
+from .common import MOORE, WAVE, _as_cells, _frozen, _inputs_kept, check, run, wave_labels
 from .harness import (
     Fail,
     need_function,
     returned_none,
     show,
 )
-from .nb01_kinematics import _frozen, _inputs_kept
 
 #: The by-hand grid, row by row, as immutable bytes (the check rebuilds it from these).
 _HAND_WAVE_BYTES = bytes(
@@ -402,13 +401,7 @@ def check_descend_wave(descend_wave: Callable[..., Any]) -> str:
         value = run(
             descend_wave, "descend_wave", where, _frozen(lab), start, forbidden=_WAVE_FORBIDDEN
         )
-        try:
-            cells = [(int(i), int(j)) for i, j in value]
-        except Exception:
-            raise Fail(
-                f"your descend_wave returned {show(value)} {where}; expected a list of cells "
-                "(row, column)." + returned_none(value)
-            ) from None
+        cells = _as_cells(value, "descend_wave", where, "a list of cells (row, column)")
         if v0 < 2:
             if cells:
                 why = "an obstacle" if v0 == 1 else "never reached by the wave"

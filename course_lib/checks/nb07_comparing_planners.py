@@ -11,7 +11,18 @@ from numpy.typing import NDArray
 from .._constants import TWO_PI
 from ..kinematics import Arm
 from ..wavefront import wavefront_path
-from .common import as_number, check, helper_note, line, matching_slip, run, scenarios, with_note
+from .common import (
+    _apart,
+    _frozen,
+    _graded_alone,
+    _inputs_kept,
+    as_number,
+    check,
+    line,
+    matching_slip,
+    run,
+    scenarios,
+)
 from .harness import (
     Fail,
     arm_text,
@@ -22,7 +33,6 @@ from .harness import (
     show,
     vec,
 )
-from .nb01_kinematics import _apart, _frozen, _inputs_kept
 
 
 def _joint_paths() -> list[tuple[str, NDArray]]:
@@ -375,15 +385,13 @@ def check_better_planner(better_planner: Callable[[Any], Any], scenarios: Any = 
     'failed'
     """
     need_function(better_planner, "better_planner")
-    return with_note(
+    return _graded_alone(
+        better_planner,
         lambda: _better_planner(better_planner, scenarios),
-        lambda: helper_note(
-            better_planner,
-            {
-                "path_length_workspace": check_path_length_workspace.__wrapped__,
-                "path_length_joint": check_path_length_joint.__wrapped__,
-            },
-        ),
+        {
+            "path_length_workspace": check_path_length_workspace,
+            "path_length_joint": check_path_length_joint,
+        },
     )
 
 

@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from .._constants import TWO_PI
 from ..paths import segments_clear
+from .common import _frozen, _inputs_kept
 from .harness import (
     Fail,
     as_bool,
@@ -22,7 +23,6 @@ from .harness import (
     returned_none,
     show,
 )
-from .nb01_kinematics import _frozen, _inputs_kept
 
 # --------------------------------------------------------------------------- shortcut step
 

@@ -18,6 +18,7 @@ from oracles import FOUR
 from course_lib import checks, scenarios
 from course_lib.checks import CheckFailed, common
 from course_lib.checks import nb07_comparing_planners as nb07
+from course_lib.checks.harness import Fail
 from course_lib.cspace import collides
 from course_lib.geometry import Circle, Workspace
 from course_lib.kinematics import Arm
@@ -302,3 +303,38 @@ def test_wave_labels_refuses_a_missing_goal_naming_it():
     with pytest.raises(TypeError, match=r"^goal must be"):
         common.wave_labels(np.zeros((3, 3), dtype=bool), None)  # type: ignore[arg-type]
     assert common.wave_labels(np.zeros((1, 2), dtype=bool), [0, 1]).tolist() == [[3, 2]]
+
+
+def test_apart_prints_numbers_that_differ_differently():
+    said, want = common._apart(109.94, 109.9)
+    assert said != want
+    assert common._apart(1.0, 2.0) == ("1", "2")
+    assert not common._frozen(np.zeros(3)).flags.writeable
+
+
+@pytest.mark.parametrize("value", [None, 3, [(1, 2, 3)], [("a", 1)]])
+def test_as_cells_refuses_what_is_not_a_list_of_cells_naming_it(value):
+    with pytest.raises(Fail) as info:
+        common._as_cells(value, "descend_wave", "for the grid", "a list of cells (row, column)")
+    text = str(info.value)
+    assert text.startswith("your descend_wave returned ")
+    assert "for the grid; expected a list of cells (row, column)." in text
+    assert text.endswith("Did you forget `return`?") == (value is None)
+
+
+def test_graded_alone_says_when_the_students_own_helper_is_wrong():
+    from course_lib.checks.nb04_gradient_descent import check_descent_step
+
+    namespace = {"np": np}
+    exec(
+        "def descent_step(q, force, step):\n"
+        "    return q + force\n"  # no unit step: wrong
+        "def descend(q):\n"
+        "    return descent_step(q, q, 1.0)\n",
+        namespace,
+    )
+    text = common._graded_alone(
+        namespace["descend"], lambda: "right.", {"descent_step": check_descent_step}
+    )
+    assert text.startswith("right. (Graded with the course's descent_step in place of yours")
+    assert "your own descent_step is not right yet (see its check)" in text

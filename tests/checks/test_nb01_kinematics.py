@@ -14,7 +14,6 @@ from helpers import (
 )
 
 from course_lib import checks
-from course_lib.checks.nb01_kinematics import _apart, _frozen
 
 
 def _rows(x, y):
@@ -217,10 +216,3 @@ def test_ik_up_without_a_clamp_fails_on_the_edge_of_the_reach(models):
 def test_forward_that_changes_its_input_fails(models):
     result = checks.check_forward(forward_in_place)
     assert result.state == "failed" and "wrote into one of its inputs" in result.message
-
-
-def test_apart_prints_numbers_that_differ_differently():
-    said, want = _apart(109.94, 109.9)
-    assert said != want
-    assert _apart(1.0, 2.0) == ("1", "2")
-    assert not _frozen(np.zeros(3)).flags.writeable
