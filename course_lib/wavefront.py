@@ -196,15 +196,20 @@ def _graph(occupied: NDArray[np.bool_], wrap: bool, corner_cutting: bool) -> NDA
     return table
 
 
+def _grid_axes(name: str, grid: NDArray) -> NDArray:
+    """``grid`` if it is a non-empty grid of 1 to ``MAX_GRID_NDIM`` axes, else a ``ValueError``."""
+    if grid.ndim < 1 or grid.size == 0:
+        raise ValueError(f"{name} must be a non-empty grid, got shape {grid.shape}")
+    if grid.ndim > MAX_GRID_NDIM:
+        raise ValueError(f"{name} must have at most {MAX_GRID_NDIM} axes, got shape {grid.shape}")
+    return grid
+
+
 def _occupancy(occupied: ArrayLike) -> NDArray[np.bool_]:
     occ = np.asarray(occupied)
     if occ.dtype != bool:
         raise TypeError(f"occupied must be a boolean array, got dtype {occ.dtype}")
-    if occ.ndim < 1 or occ.size == 0:
-        raise ValueError(f"occupied must be a non-empty grid, got shape {occ.shape}")
-    if occ.ndim > MAX_GRID_NDIM:
-        raise ValueError(f"occupied must have at most {MAX_GRID_NDIM} axes, got shape {occ.shape}")
-    return occ
+    return _grid_axes("occupied", occ)
 
 
 def _check_wave_memory(shape: tuple[int, ...], corner_cutting: bool, *, walk: bool = False) -> None:
@@ -340,11 +345,7 @@ def _labels_grid(labels: ArrayLike) -> NDArray[np.integer]:
     lab = np.asarray(labels)
     if not np.issubdtype(lab.dtype, np.integer) or lab.dtype == bool:
         raise TypeError(f"labels must be an integer wave grid, got dtype {lab.dtype}")
-    if lab.ndim < 1 or lab.size == 0:
-        raise ValueError(f"labels must be a non-empty grid, got shape {lab.shape}")
-    if lab.ndim > MAX_GRID_NDIM:
-        raise ValueError(f"labels must have at most {MAX_GRID_NDIM} axes, got shape {lab.shape}")
-    return lab
+    return _grid_axes("labels", lab)
 
 
 def _short_way(d: int, n: int) -> int:
