@@ -172,9 +172,10 @@ def test_the_browser_benchmark_times_real_sliders_of_every_explorer():
         assert description in labels, (name, description, labels)
 
 
-def test_every_slider_of_the_explorers_is_made_by_one_factory():
-    """No explorer module builds a slider itself (the roadmap's had a factory of its own):
-    each goes through ``_base._slider``, so all carry the same label and control widths."""
+def test_every_slider_and_menu_of_the_explorers_is_made_by_one_factory():
+    """No explorer module builds a slider or a menu itself (the roadmap's had a slider
+    factory of its own): each goes through ``_base._slider`` or ``_base._dropdown``, so all
+    carry the same label and control widths."""
     import ast
     from pathlib import Path
 
@@ -188,7 +189,7 @@ def test_every_slider_of_the_explorers_is_made_by_one_factory():
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
         if isinstance(node, ast.Call)
         and isinstance(node.func, ast.Attribute)
-        and node.func.attr in ("FloatSlider", "IntSlider")
+        and node.func.attr in ("FloatSlider", "IntSlider", "Dropdown")
     }
     assert made_here == set()
     arm = pkg.arm_explorer().controls["alpha_deg"]

@@ -141,6 +141,29 @@ def _toggle(description: str, options: list[str], value: str) -> W.ToggleButtons
     )
 
 
+def _dropdown(
+    description: str,
+    options: Sequence[object] = (),
+    value: object = None,
+    *,
+    width: str | None = _CONTROL_WIDTH,
+) -> W.Dropdown:
+    """A menu with the explorers' label width, as wide as a slider (``width=None``: as
+    wide as the page makes it).
+
+    >>> m = _dropdown("resolution (deg)", [("4", 4.0), ("2", 2.0)], 2.0)
+    >>> m.value, m.layout.width
+    (2.0, '25em')
+    """
+    return W.Dropdown(
+        options=options,
+        value=value,
+        description=description,
+        style={"description_width": _LABEL_WIDTH},
+        layout=W.Layout(width=width),
+    )
+
+
 def _checkbox(description: str, value: bool) -> W.Checkbox:
     return W.Checkbox(value=bool(value), description=description, indent=False)
 

@@ -19,11 +19,10 @@ from ..cspace import CSpace, build_cspace
 from ..geometry import Circle, Rectangle, Workspace
 from ..kinematics import Arm, UnreachableError
 from ._base import (
-    _CONTROL_WIDTH,
-    _LABEL_WIDTH,
     Explorer,
     Problem,
     _deg,
+    _dropdown,
     _memo,
     _new_figure,
     _scenario,
@@ -91,22 +90,16 @@ class _CSpaceExplorer(Explorer):
         controls = {
             "l1": _slider("l1", arm.l1, 0, top, 1, fmt=".1f"),
             "l2": _slider("l2", arm.l2, 0, top, 1, fmt=".1f"),
-            "obstacle": W.Dropdown(
-                description="obstacle",
-                style={"description_width": _LABEL_WIDTH},
-                layout=W.Layout(width=_CONTROL_WIDTH),
-            ),
+            "obstacle": _dropdown("obstacle"),  # filled by _choices
             "obstacle_x": _slider("obstacle x", (xmin + xmax) / 2, xmin, xmax, 1, fmt=".1f"),
             "obstacle_y": _slider("obstacle y", (ymin + ymax) / 2, ymin, ymax, 1, fmt=".1f"),
             "radius": _slider("radius", 0.0, 0, top / 2, 0.5, fmt=".1f"),
             "width": _slider("width", 0.0, 0, top, 0.5, fmt=".1f"),
             "height": _slider("height", 0.0, 0, top, 0.5, fmt=".1f"),
-            "resolution_deg": W.Dropdown(
-                options=[(f"{r:g}", r) for r in _resolutions(scenario.resolution_deg)],
-                value=float(scenario.resolution_deg),
-                description="resolution (deg)",
-                style={"description_width": _LABEL_WIDTH},
-                layout=W.Layout(width=_CONTROL_WIDTH),
+            "resolution_deg": _dropdown(
+                "resolution (deg)",
+                [(f"{r:g}", r) for r in _resolutions(scenario.resolution_deg)],
+                float(scenario.resolution_deg),
             ),
             "alpha_deg": _slider("pose alpha (deg)", _deg(q0[0]), 0, 360, 1),
             "beta_deg": _slider("pose beta (deg)", _deg(q0[1]), 0, 360, 1),

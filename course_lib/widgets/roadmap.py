@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from functools import partial
 
-import ipywidgets as W
 import numpy as np
 
 from .. import plotting as P
@@ -20,7 +19,7 @@ from ..paths import collision_test, joint_length, shortcut, tip_travel
 from ..plotting.three_link import draw_roadmap
 from ..roadmap import Roadmap, build_roadmap
 from ..wavefront import first_collision
-from ._base import _LABEL_WIDTH, Explorer, _checkbox, _degrees, _new_figure, _pose, _slider
+from ._base import Explorer, _checkbox, _degrees, _dropdown, _new_figure, _pose, _slider
 
 __all__ = ["roadmap_explorer"]
 
@@ -32,12 +31,7 @@ class _RoadmapExplorer(Explorer):
         # whole numbers; the roadmap is rebuilt when a slider is let go, not while it moves
         count = partial(_slider, continuous=False, whole=True)
         controls = {
-            "setup": W.Dropdown(
-                options=list(SETUPS),
-                value=setup,
-                description="set-up",
-                style={"description_width": _LABEL_WIDTH},
-            ),
+            "setup": _dropdown("set-up", list(SETUPS), setup, width=None),
             "samples": count("samples", samples, 10, 600, 10),
             "k": count("neighbours k", k, 1, 20, 1),
             "radius_deg": count("radius (deg)", radius_deg, 5, 180, 5),
