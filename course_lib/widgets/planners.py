@@ -44,10 +44,6 @@ def _describe_descent(status: str, steps: int) -> str:
     }.get(status, f"descent: {status} after {steps} steps.")
 
 
-def _cap(text: str) -> str:
-    return text[:1].upper() + text[1:]
-
-
 class _PlannerExplorer(Explorer):
     """Start and goal in the workspace, a path in the C-space and in the workspace."""
 
@@ -179,11 +175,11 @@ class _PlannerExplorer(Explorer):
         )
 
     def _route(self, path: np.ndarray, goal: np.ndarray) -> str:
-        """The path in words: the poses it joins (degrees), its length in the joints and
-        where the tip ends."""
+        """The path in words, a sentence without its full stop: the poses it joins
+        (degrees), its length in the joints and where the tip ends."""
         _, tip = self.arm.forward(path[-1, 0], path[-1, 1])
         return (
-            f"from the start {_pose(path[0])} the arm moves "
+            f"From the start {_pose(path[0])} the arm moves "
             f"{np.degrees(joint_length(path)):.0f} deg in the joints to {_pose(path[-1])}, "
             f"tip at ({tip[0]:.1f}, {tip[1]:.1f}); the goal is {_pose(goal)}"
         )
@@ -231,7 +227,7 @@ class _DescentExplorer(_PlannerExplorer):
         self.result = result
         self._show_path(result.path)
         outcome = _describe_descent(result.status, len(result.path) - 1)
-        return f"{outcome} {_cap(self._route(result.path, goal))}."
+        return f"{outcome} {self._route(result.path, goal)}."
 
 
 def descent_explorer(scenario: scenarios.Scenario | None = None) -> Explorer:
@@ -379,7 +375,7 @@ class _WavefrontExplorer(_PlannerExplorer):
         )
         return (
             f"wave-front: reached the goal in {steps} grid steps; {check}. "
-            f"{_cap(self._route(result.path, goal))}."
+            f"{self._route(result.path, goal)}."
         )
 
 
