@@ -21,9 +21,8 @@ import contextlib
 import inspect
 import math
 import re
-import signal
 import types
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from functools import cache
 from typing import Any
 
@@ -683,18 +682,11 @@ class Hang(Exception):
     pass
 
 
-@contextlib.contextmanager
-def time_limit(seconds: float) -> Iterator[None]:
-    def ring(signum: int, frame: Any) -> None:
-        raise Hang
+def time_limit(seconds: float) -> contextlib.AbstractContextManager[None]:
+    """Raise :class:`Hang` in the block once it has run ``seconds`` (the course's alarm)."""
+    from course_lib.checks._sandbox import time_limit as alarm
 
-    old = signal.signal(signal.SIGALRM, ring)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+    return alarm(seconds, Hang)
 
 
 def _resolve(value: Any) -> Any:

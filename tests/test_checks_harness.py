@@ -842,3 +842,31 @@ def test_reference_refuses_what_is_not_a_function():
     with pytest.raises(TypeError, match="^fn must be a function"):
         harness.reference(None)  # type: ignore[arg-type]
     assert harness.reference(len)("abc") == 3
+
+
+def test_time_limit_stops_the_block_and_puts_the_alarm_back():
+    # the plain alarm of the mutation tool and the bad-input walk (one helper for both)
+    from course_lib.checks._sandbox import time_limit
+
+    class Late(Exception):
+        pass
+
+    def before(signum, frame):  # pragma: no cover - never rings
+        raise AssertionError("the earlier handler rang")
+
+    old = signal.signal(signal.SIGALRM, before)
+    try:
+        began = time.monotonic()
+        with pytest.raises(Late):
+            with time_limit(0.05, Late):
+                while time.monotonic() - began < 5:
+                    pass
+        assert time.monotonic() - began < 2
+        assert signal.getsignal(signal.SIGALRM) is before
+        assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+        with time_limit(5.0, Late):  # a block that ends in time: nothing raised, timer cleared
+            pass
+        assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+        assert signal.getsignal(signal.SIGALRM) is before
+    finally:
+        signal.signal(signal.SIGALRM, old)

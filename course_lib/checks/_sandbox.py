@@ -19,6 +19,8 @@ import tempfile
 import threading
 import time
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 
@@ -305,6 +307,40 @@ class _Watchdog:
         for signum, handler in self.previous.items():
             signal.signal(signum, handler)
         self.previous.clear()
+
+
+@contextmanager
+def time_limit(seconds: float, stop: type[BaseException]) -> Iterator[None]:
+    """Raise ``stop`` in the block once it has run ``seconds`` (``SIGALRM``: main thread only).
+
+    The plain alarm of the course's tools and tests (the mutation tool's oracle runs, the
+    bad-input walk), where the code run is the course's own or a mutant of it. A student's
+    code is stopped by :class:`_Watchdog` instead, which a bare ``except:`` cannot outlast.
+    The previous ``SIGALRM`` handler is put back and the timer cleared on exit.
+
+    Examples
+    --------
+    >>> class Late(Exception):
+    ...     pass
+    >>> try:
+    ...     with time_limit(0.05, Late):
+    ...         while True:
+    ...             pass
+    ... except Late:
+    ...     print("stopped")
+    stopped
+    """
+
+    def ring(signum: int, frame: Any) -> None:
+        raise stop
+
+    old = signal.signal(signal.SIGALRM, ring)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
 
 
 def _async_raise(thread_id: int, exc: type[BaseException]) -> bool:

@@ -23,17 +23,17 @@ from __future__ import annotations
 
 import ast
 import math
-import signal
 import time
 from collections import deque
-from collections.abc import Iterable, Iterator
-from contextlib import contextmanager
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import nbformat
 import numpy as np
+
+from course_lib.checks._sandbox import time_limit
 
 from .mutator import SPOIL, Mutant, mutants
 from .oracles import ORACLES, Case, Oracle, same
@@ -53,20 +53,6 @@ MIN_SECONDS = 1.0
 
 class _Timeout(BaseException):
     pass
-
-
-@contextmanager
-def _time_limit(seconds: float) -> Iterator[None]:
-    def stop(signum: int, frame: Any) -> None:
-        raise _Timeout
-
-    old = signal.signal(signal.SIGALRM, stop)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
 
 
 def _spoil(value: Any, arg: Any) -> Any:
@@ -244,7 +230,7 @@ def _differs(
     """Why ``fn`` is told apart from the model ("" when it is not)."""
     agree = oracle.agree or (lambda m, g, c: same(m, g))
     try:
-        with _time_limit(seconds):
+        with time_limit(seconds, _Timeout):
             for k, (case, want) in enumerate(zip(cases, expected)):
                 got = _outcome(fn, case)
                 if got is _RAISED or not agree(want, got, case):
