@@ -128,6 +128,35 @@ def test_grid_is_read_only_and_its_cells_round_trip():
     assert cs.cell_of(np.radians([-1.0, 361.0, 725.0])) == (0, 0, 0)
 
 
+@settings(max_examples=50, deadline=None)
+@given(st.tuples(ANGLE, ANGLE, ANGLE))
+def test_the_nearest_cell_is_the_two_link_grids_rule_one_axis_longer(q):
+    """Both grids take the nearest of N samples per joint, modulo 2*pi: a slow loop here."""
+    from course_lib import CSpace
+
+    n = 12
+    cs3 = CSpace3(
+        np.zeros((n, n, n), dtype=bool), np.arange(n) * (2 * math.pi / n), 30.0, ARM3, ROOM
+    )
+    cs2 = CSpace.from_occupancy(np.zeros((n, n), dtype=bool))
+
+    def slow(angle):
+        a = math.fmod(angle, 2 * math.pi) % (2 * math.pi)
+        return min(
+            range(n),
+            key=lambda m: min(abs(a - m * 2 * math.pi / n), abs(a - (m + n) * 2 * math.pi / n)),
+        )
+
+    expected = tuple(slow(a) for a in q)
+    away = all(
+        abs((a % (2 * math.pi)) / (2 * math.pi / n) % 1 - 0.5) > 1e-9 for a in q
+    )  # not on a half-way point, where rounding may go either way
+    if away:
+        assert cs3.cell_of(q) == expected
+        assert tuple(int(k) for k in cs2.cell_of(q[:2])) == expected[:2]
+    assert cs3.n == cs2.n == n and cs3.step == cs2.step == 2 * math.pi / n
+
+
 def test_resolution_limits():
     with pytest.raises(ValueError, match="resolution_deg"):
         build_cspace3(ARM3, ROOM, 0)
