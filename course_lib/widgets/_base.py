@@ -9,8 +9,7 @@ import html
 import math
 import numbers
 import time
-from collections.abc import Callable, Hashable, Iterator, Sequence
-from typing import TypeVar
+from collections.abc import Iterator, Sequence
 
 import ipywidgets as W
 import numpy as np
@@ -33,8 +32,6 @@ MOVE_WAIT_MS = 40
 #: A pointer move that waited this much longer than the drag's quickest one (ms) is stale:
 #: it queued behind slower updates, and a later move (or the release) supersedes it.
 STALE_MS = 30
-
-T = TypeVar("T")
 
 _PROBLEM_STYLE = "color:#b00020"
 _LABEL_WIDTH = "9em"
@@ -68,25 +65,6 @@ def _pose(q: np.ndarray) -> str:
     """
     d = _degrees(q)
     return f"({d[0]:.0f}, {d[1]:.0f}) deg"
-
-
-def _memo(cache: dict, key: Hashable, make: Callable[[], T], most: int) -> T:
-    """``cache[key]``, made by ``make()`` the first time: an explorer's memory of what it
-    computed for the control values seen, emptied once it holds more than ``most``.
-
-    >>> cache = {}
-    >>> _memo(cache, "a", lambda: 1, 1), _memo(cache, "a", lambda: 2, 1)
-    (1, 1)
-    >>> _memo(cache, "b", lambda: 3, 1), _memo(cache, "c", lambda: 4, 1), sorted(cache)
-    (3, 4, ['c'])
-    """
-    value = cache.get(key)
-    if value is None:
-        value = make()
-        if len(cache) > most:
-            cache.clear()
-        cache[key] = value
-    return value
 
 
 def _slider(

@@ -29,6 +29,8 @@ from matplotlib.figure import Figure
 from matplotlib.image import AxesImage
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
+from ._memo import memo
+
 __all__ = ["IMAGE_FORMAT", "JPEG_QUALITY", "Compositor"]
 
 #: How the figure travels to the page: JPEG at this quality without chroma subsampling
@@ -193,11 +195,7 @@ class Compositor:
             id(image), data.shape, tuple(image.get_extent()), image.origin,
             ax.bbox.bounds, ax.get_xlim(), ax.get_ylim(),
         )  # fmt: skip
-        if key not in self._image_maps:
-            if len(self._image_maps) > _MAX_IMAGE_MAPS:
-                self._image_maps.clear()
-            self._image_maps[key] = self.pixel_map(image, data)
-        found = self._image_maps[key]
+        found = memo(self._image_maps, key, lambda: self.pixel_map(image, data), _MAX_IMAGE_MAPS)
         if found is None:
             return False
         (y0, y1, x0, x1), cells = found

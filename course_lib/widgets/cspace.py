@@ -23,11 +23,11 @@ from ._base import (
     Problem,
     _deg,
     _dropdown,
-    _memo,
     _new_figure,
     _scenario,
     _slider,
 )
+from ._memo import memo
 
 __all__ = ["cspace_explorer"]
 
@@ -300,7 +300,7 @@ class _CSpaceExplorer(Explorer):
         arm = Arm(l1, l2, base=self._scenario.arm.base)
         res = float(self.value("resolution_deg"))
         key = (l1, l2, ws, res)
-        cs = _memo(self._cache, key, lambda: build_cspace(arm, ws, resolution_deg=res), 16)
+        cs = memo(self._cache, key, lambda: build_cspace(arm, ws, resolution_deg=res), 16)
         if cs is not self.cs:
             resized = cs.n != self.cs.n
             self.invalidate(frame=resized)

@@ -23,8 +23,9 @@ from mpl_toolkits.mplot3d import Axes3D, proj3d
 from .. import plotting as P
 from .. import scenarios
 from ..kinematics import UnreachableError
-from ._base import Explorer, Problem, _degrees, _memo, _new_figure, _scenario, _toggle
+from ._base import Explorer, Problem, _degrees, _new_figure, _scenario, _toggle
 from ._gains import gain_controls, gains
+from ._memo import memo
 
 __all__ = ["field_explorer"]
 
@@ -192,7 +193,7 @@ class _FieldExplorer(Explorer):
         linear in the gains, ``zeta * U(1, 0) + eta * U(0, 1)`` (occupied cells ``inf``),
         so a new ``zeta`` or ``eta`` costs one multiply-add instead of a new field."""
         key = (task.rho0, task.aggregate)
-        att, rep, blocked = _memo(self._units, key, lambda: self._unit_grids(task), 8)
+        att, rep, blocked = memo(self._units, key, lambda: self._unit_grids(task), 8)
         u = task.zeta * att + task.eta * rep
         u[blocked] = np.inf
         return u

@@ -23,7 +23,6 @@ from ._base import (
     Problem,
     _checkbox,
     _degrees,
-    _memo,
     _new_figure,
     _pose,
     _scenario,
@@ -31,6 +30,7 @@ from ._base import (
     _toggle,
 )
 from ._gains import gain_controls, gain_slider, gains
+from ._memo import memo
 
 __all__ = ["descent_explorer", "wavefront_explorer"]
 
@@ -351,7 +351,7 @@ class _WavefrontExplorer(_PlannerExplorer):
             self._show_grid(np.where(self.cs.occupied, 1, 0))  # no goal, no wave
             raise
         key = (tuple(int(k) for k in self.cs.cell_of(goal)), wrap, cc)
-        grid = _memo(
+        grid = memo(
             self._waves, key, lambda: wavefront(self.cs, goal, wrap=wrap, corner_cutting=cc), 8
         )
         self._show_grid(grid)

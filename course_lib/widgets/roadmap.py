@@ -19,7 +19,8 @@ from ..paths import collision_test, joint_length, shortcut, tip_travel
 from ..plotting.three_link import draw_roadmap
 from ..roadmap import Roadmap, build_roadmap
 from ..wavefront import first_collision
-from ._base import Explorer, _checkbox, _degrees, _dropdown, _memo, _new_figure, _pose, _slider
+from ._base import Explorer, _checkbox, _degrees, _dropdown, _new_figure, _pose, _slider
+from ._memo import memo
 
 __all__ = ["roadmap_explorer"]
 
@@ -102,7 +103,7 @@ class _RoadmapExplorer(Explorer):
             self.value("radius_deg"),
             self.value("seed"),
         )
-        rm = _memo(self._cache, key, lambda: self._build(name, s, *key[1:]), 16)
+        rm = memo(self._cache, key, lambda: self._build(name, s, *key[1:]), 16)
         self.roadmap = rm
         r = rm.query(s.start_q(), s.goal_q())
         self.result = r
