@@ -75,16 +75,16 @@ def _slider(
     step: float,
     *,
     continuous: bool = True,
-    fmt: str | None = None,
+    fmt: str = ".0f",
     whole: bool = False,
 ) -> W.FloatSlider | W.IntSlider:
     """Every explorer's slider: the common label and control widths, ``value`` clipped to
     ``[lo, hi]`` (a value that is not finite starts at ``lo``).
 
-    ``whole=True`` makes an ``IntSlider`` (readout ``"d"``), otherwise a ``FloatSlider``
-    (readout ``".0f"``); ``fmt`` is another readout format.
+    ``whole=True`` makes an ``IntSlider`` (give it ``fmt="d"``, ipywidgets' readout of
+    whole numbers), otherwise a ``FloatSlider``; ``fmt`` is the readout format.
 
-    >>> s = _slider("k", 30, 1, 20, 1, continuous=False, whole=True)
+    >>> s = _slider("k", 30, 1, 20, 1, continuous=False, fmt="d", whole=True)
     >>> type(s).__name__, s.value, s.readout_format, s.continuous_update
     ('IntSlider', 20, 'd', False)
     >>> _slider("x", float("nan"), 0.5, 10.0, 0.5, fmt=".1f").value
@@ -104,7 +104,7 @@ def _slider(
         step=step,
         description=description,
         continuous_update=continuous,
-        readout_format=fmt or ("d" if whole else ".0f"),
+        readout_format=fmt,
         style={"description_width": _LABEL_WIDTH},
         layout=W.Layout(width=_CONTROL_WIDTH),
     )

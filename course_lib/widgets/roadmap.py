@@ -30,7 +30,7 @@ SETUPS = ("PATH_1", "PATH_2", "PATH_3", "LOCAL_MINIMUM")
 class _RoadmapExplorer(Explorer):
     def __init__(self, setup: str, samples: int, k: int, radius_deg: int, seed: int):
         # whole numbers; the roadmap is rebuilt when a slider is let go, not while it moves
-        count = partial(_slider, continuous=False, whole=True)
+        count = partial(_slider, continuous=False, fmt="d", whole=True)
         controls = {
             "setup": _dropdown("set-up", list(SETUPS), setup, width=None),
             "samples": count("samples", samples, 10, 600, 10),
