@@ -139,9 +139,20 @@ def _annotation(ann: object) -> str:
     return inspect.formatannotation(ann)
 
 
+def _own_members(cls: type) -> dict[str, object]:
+    # the class's own members and those of its private course_lib bases (a shared grid rule
+    # in cspace._SampleGrid is part of CSpace's page), the base's first
+    members: dict[str, object] = {}
+    for base in reversed(cls.__mro__):
+        private = base.__name__.startswith("_") and base.__module__.startswith("course_lib")
+        if base is cls or private:
+            members.update(vars(base))
+    return members
+
+
 def _members(cls: type) -> list[str]:
     lines = []
-    for name, member in vars(cls).items():
+    for name, member in _own_members(cls).items():
         if name.startswith("_"):
             continue
         if isinstance(member, property):

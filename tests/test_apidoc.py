@@ -89,6 +89,37 @@ def test_classes_list_their_public_methods_and_properties_and_no_private_ones():
     assert not [line for line in lines if "_hidden" in line]
 
 
+class _Shared:
+    """A private base of the library's (its module is set to one below)."""
+
+    @property
+    def n(self) -> int:
+        """Samples per joint."""
+        return 3
+
+
+_Shared.__module__ = "course_lib.cspace"
+
+
+class _OutsideBase:
+    @property
+    def hidden(self) -> int:
+        """From a base outside the library's private ones."""
+        return 0
+
+
+def test_a_class_lists_what_it_takes_from_a_private_base_of_the_library_and_nothing_else():
+    class Grid(_Shared, _OutsideBase):
+        """A grid."""
+
+        def cell(self) -> int:
+            """A cell."""
+            return 0
+
+    lines = _apidoc._entry("Grid", Grid)
+    assert lines[1:] == ["  - `.n` (property): Samples per joint.", "  - `.cell() -> int`: A cell."]
+
+
 def test_signatures_read_the_same_on_numpy_1_and_2_and_carry_no_addresses():
     def f(x=HALF, y=THREE, z=SENTINEL):
         """F."""

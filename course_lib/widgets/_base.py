@@ -589,9 +589,11 @@ class Explorer(W.VBox):
         self.compositor.draw()
 
     def lay_out(self) -> None:
-        """Lay the figure out now, then fix the positions: for explorers whose tick labels
-        change later, called once they show their widest values. See
-        :meth:`Compositor.lay_out`."""
+        """Lay the figure out now (constrained layout), then fix the positions.
+
+        For explorers whose tick labels change later: called once they show their widest
+        values. See :meth:`Compositor.lay_out`.
+        """
         self.compositor.lay_out()
 
     def png(self) -> bytes:
