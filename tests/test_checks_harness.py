@@ -464,7 +464,7 @@ def test_whatever_leaves_the_call_during_a_stop_is_reported_as_the_stop():
     # Seen in CI: the repeated stop of Kernel > Interrupt can end in a RecursionError that
     # leaves the student's call instead of the stop itself; the verdict must still say the
     # check was stopped, not "your swallow raised RecursionError".
-    from course_lib.checks import _sandbox, harness
+    from course_lib.checks import _running, _sandbox, harness
 
     for stop, words in (
         (_sandbox._Interrupted, "Kernel > Interrupt"),
@@ -476,12 +476,12 @@ def test_whatever_leaves_the_call_during_a_stop_is_reported_as_the_stop():
         watchdog.disarm()  # the student's call has ended while the stop was under way
         watchdog.disarm()  # and again, as call() does when the first disarm was interrupted
         with pytest.raises(harness.Fail, match=words):
-            harness._verdict_of(
+            _running._verdict_of(
                 RecursionError("maximum recursion depth"), None, "swallow", "", state
             )
         # and the next call of the same check is judged on its own
         with pytest.raises(harness.Fail, match="raised ValueError"):
-            harness._verdict_of(ValueError("x"), None, "swallow", "", state)
+            _running._verdict_of(ValueError("x"), None, "swallow", "", state)
 
 
 def test_after_a_check_the_process_state_is_restored():
@@ -870,3 +870,33 @@ def test_time_limit_stops_the_block_and_puts_the_alarm_back():
         assert signal.getsignal(signal.SIGALRM) is before
     finally:
         signal.signal(signal.SIGALRM, old)
+
+
+def test_the_harness_exports_its_toolkit_as_its_own():
+    # the toolkit's machinery sits in private modules beside the harness (issue 21); each
+    # public name is still the harness's: imported from it, shown and pickled as its own,
+    # and the harness's __all__ lists every one of them exactly once
+    import pickle
+
+    assert len(harness.__all__) == len(set(harness.__all__)) == 27
+    for name in harness.__all__:
+        obj = getattr(harness, name)
+        if callable(obj) and not isinstance(obj, type(harness.Target)):
+            assert obj.__module__ == "course_lib.checks.harness", name
+            assert pickle.loads(pickle.dumps(obj)) is obj, name
+    assert str(harness.plain.__code__.co_filename).endswith("_values.py")
+    result = CheckResult("forward", "passed", "Correct.")
+    assert pickle.loads(pickle.dumps(result)) == result
+
+
+def test_a_stop_is_never_raised_in_the_harness_machinery():
+    # a stop deferred out of the harness's own frames (its cleanup) must cover the modules
+    # that hold that machinery beside harness.py, the spies and the guarded call included
+    import os
+
+    from course_lib.checks import _forbid, _running, _sandbox
+
+    for module in (harness, _forbid, _running, _sandbox):
+        assert os.path.abspath(module.__file__) in {
+            os.path.abspath(f) for f in _sandbox._SAFE_FILES
+        }, module.__name__

@@ -79,8 +79,20 @@ _lines_lock = threading.Lock()
 _lines_users = 0  # watchdogs that have every line raising right now (all threads)
 _lines_tool: int | None = None  # our sys.monitoring tool id, once claimed
 
-#: Code files whose frames a stop never raises in: the harness itself cleans up there.
-_SAFE_FILES = {__file__, __file__.replace("_sandbox.py", "harness.py"), threading.__file__}
+#: Code files whose frames a stop never raises in: the harness itself cleans up there (this
+#: module, ``harness.py`` and the modules beside it that hold its machinery).
+_SAFE_FILES = {
+    os.path.join(os.path.dirname(__file__), name)
+    for name in (
+        "_sandbox.py",
+        "harness.py",
+        "_forbid.py",
+        "_result.py",
+        "_running.py",
+        "_values.py",
+        "_wording.py",
+    )
+} | {threading.__file__}
 
 
 def _stopping() -> type[_Stop] | None:

@@ -380,7 +380,7 @@ def _child(payload: bytes, out: int) -> None:  # pragma: no cover - runs in a fo
         devnull = os.open(os.devnull, os.O_RDWR)
         for fd in (0, 1, 2):
             os.dup2(devnull, fd)
-        from . import harness
+        from . import _running
 
         watch = Watch()
         before = watch.snapshot()
@@ -396,7 +396,7 @@ def _child(payload: bytes, out: int) -> None:  # pragma: no cover - runs in a fo
                 for part in job["qualname"].split("."):
                     target = getattr(target, part)
                 name, body, _ = target._course_check
-            result = harness._judge_here(
+            result = _running._judge_here(
                 job["name"], body, job["args"], job["kwargs"], job["budget"], watch
             )
             text = (result.state, result.message, result.output)

@@ -39,11 +39,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._validate import integer, number, pair
+from ._running import _globals
 from .harness import (
     Fail,
     Target,
     Todo,
-    _globals,
     as_number,
     call,
     check,
