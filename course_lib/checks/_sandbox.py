@@ -23,6 +23,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
+from ._wording import clean
+
 
 class _Stop(BaseException):  # BaseException: a student's `except Exception` can't eat it
     pass
@@ -408,7 +410,7 @@ class _Capture:
             self.file.close()
         lines = []
         for w in self.log:
-            line = f"{w.category.__name__}: {_one_line(str(w.message), 300)}"
+            line = f"{w.category.__name__}: {clean(str(w.message), 300)}"
             if line not in lines:
                 lines.append(line)
         return _describe_output(printed, lines)
@@ -464,11 +466,6 @@ class _Swap:
             else:
                 delattr(owner, name)
         self.undo.clear()
-
-
-def _one_line(text: str, limit: int) -> str:
-    text = re.sub(r" at 0x[0-9a-fA-F]+", "", " ".join(text.split()))
-    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _student_value(error: BaseException, state: _State) -> tuple[str, str, Any] | None:
