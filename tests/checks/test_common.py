@@ -11,6 +11,12 @@ import pytest
 from helpers import (
     MODELS,
     SOURCES,
+    arm_collides_library,
+    arm_collides_link2,
+    coarse_cspace_link2,
+    descent_step_raw,
+    forward_plus,
+    ik_elbow_down,
     stub,
 )
 from oracles import FOUR
@@ -22,60 +28,6 @@ from course_lib.checks.harness import Fail
 from course_lib.cspace import collides
 from course_lib.geometry import Circle, Workspace
 from course_lib.kinematics import Arm
-
-
-def _rows(x, y):
-    return np.stack([x, y], axis=-1)
-
-
-def _forward(arm, alpha, beta, *, sign=-1, base=True, l2x=None, l2y=None, conv=None):
-    if conv:
-        alpha, beta = conv(alpha), conv(beta)
-    xb, yb = arm.base if base else (0.0, 0.0)
-    l2x = arm.l2 if l2x is None else l2x
-    l2y = arm.l2 if l2y is None else l2y
-    ex, ey = xb + arm.l1 * np.cos(alpha), yb + arm.l1 * np.sin(alpha)
-    ab = alpha + sign * beta
-    return _rows(ex, ey), _rows(ex + l2x * np.cos(ab), ey + l2y * np.sin(ab))
-
-
-def forward_plus(arm, alpha, beta):
-    return _forward(arm, alpha, beta, sign=1)
-
-
-def ik_elbow_down(arm, x, y):
-    dx, dy = x - arm.base[0], y - arm.base[1]
-    c = (dx * dx + dy * dy - arm.l1**2 - arm.l2**2) / (2 * arm.l1 * arm.l2)
-    beta = -math.acos(min(1.0, max(-1.0, c)))
-    return math.atan2(dy, dx) + math.atan2(arm.l2 * math.sin(beta), arm.l1 + arm.l2 * c), beta
-
-
-def _links(arm, alpha, beta):
-    elbow, tip = arm.forward(alpha, beta)
-    return np.array(arm.base, dtype=float), elbow, tip
-
-
-def arm_collides_link2(arm, workspace, alpha, beta):
-    _, elbow, tip = _links(arm, alpha, beta)
-    return bool(workspace.segment_collides(elbow, tip))
-
-
-def arm_collides_library(arm, workspace, alpha, beta):
-    return bool(collides(arm, workspace, alpha, beta))
-
-
-def _grid(arm, workspace, resolution_deg, test, n_extra=0):
-    n = round(360 / resolution_deg) + n_extra
-    ang = np.radians(np.arange(n) * resolution_deg)
-    return np.array([[test(arm, workspace, a, b) for b in ang] for a in ang])
-
-
-def coarse_cspace_link2(arm, workspace, resolution_deg):
-    return _grid(arm, workspace, resolution_deg, arm_collides_link2)
-
-
-def descent_step_raw(q, force, step):
-    return q + step * force
 
 
 def make_descend_with(own_step):

@@ -11,44 +11,28 @@ import pytest
 from helpers import (
     assert_catalogue_covers,
     assert_fails_naming_its_slip,
+    forward_plus,
+    forward_with,
+    ik_elbow_down,
 )
 
 from course_lib import checks
 
 
-def _rows(x, y):
-    return np.stack([x, y], axis=-1)
-
-
-def _forward(arm, alpha, beta, *, sign=-1, base=True, l2x=None, l2y=None, conv=None):
-    if conv:
-        alpha, beta = conv(alpha), conv(beta)
-    xb, yb = arm.base if base else (0.0, 0.0)
-    l2x = arm.l2 if l2x is None else l2x
-    l2y = arm.l2 if l2y is None else l2y
-    ex, ey = xb + arm.l1 * np.cos(alpha), yb + arm.l1 * np.sin(alpha)
-    ab = alpha + sign * beta
-    return _rows(ex, ey), _rows(ex + l2x * np.cos(ab), ey + l2y * np.sin(ab))
-
-
-def forward_plus(arm, alpha, beta):
-    return _forward(arm, alpha, beta, sign=1)
-
-
 def forward_notes_y_row(arm, alpha, beta):  # the notes' L1 in the y row
-    return _forward(arm, alpha, beta, l2y=arm.l1)
+    return forward_with(arm, alpha, beta, l2y=arm.l1)
 
 
 def forward_l1_for_l2(arm, alpha, beta):
-    return _forward(arm, alpha, beta, l2x=arm.l1, l2y=arm.l1)
+    return forward_with(arm, alpha, beta, l2x=arm.l1, l2y=arm.l1)
 
 
 def forward_no_base(arm, alpha, beta):
-    return _forward(arm, alpha, beta, base=False)
+    return forward_with(arm, alpha, beta, base=False)
 
 
 def forward_degrees(arm, alpha, beta):
-    return _forward(arm, alpha, beta, conv=np.radians)
+    return forward_with(arm, alpha, beta, conv=np.radians)
 
 
 def forward_library(arm, alpha, beta):
@@ -63,11 +47,11 @@ def forward_like_tip_by_hand(arm, alpha, beta):  # the worked example, stacked a
 
 
 def forward_tip_only(arm, alpha, beta):
-    return _forward(arm, alpha, beta)[1]
+    return forward_with(arm, alpha, beta)[1]
 
 
 def forward_no_return(arm, alpha, beta):
-    _forward(arm, alpha, beta)
+    forward_with(arm, alpha, beta)
 
 
 def _d(arm, x, y):
@@ -109,13 +93,6 @@ def _ik(arm, x, y, *, base=True, sign=1, l2_alpha=None, clamp=True, swap=False):
     la = l2 if l2_alpha is None else l2_alpha
     alpha = math.atan2(dy, dx) + sign * math.atan2(la * math.sin(beta), l1 + la * c)
     return alpha, beta
-
-
-def ik_elbow_down(arm, x, y):
-    dx, dy = x - arm.base[0], y - arm.base[1]
-    c = (dx * dx + dy * dy - arm.l1**2 - arm.l2**2) / (2 * arm.l1 * arm.l2)
-    beta = -math.acos(min(1.0, max(-1.0, c)))
-    return math.atan2(dy, dx) + math.atan2(arm.l2 * math.sin(beta), arm.l1 + arm.l2 * c), beta
 
 
 def ik_textbook(arm, x, y):  # beta counter-clockwise: alpha - atan2(...)

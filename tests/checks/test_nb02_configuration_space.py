@@ -8,8 +8,14 @@ import numpy as np
 import pytest
 from helpers import (
     MODELS,
+    arm_collides_library,
+    arm_collides_link1,
+    arm_collides_link2,
     assert_catalogue_covers,
     assert_fails_naming_its_slip,
+    coarse_cspace_link2,
+    grid_of,
+    links,
 )
 
 from course_lib.checks import nb02_configuration_space as nb02
@@ -43,23 +49,8 @@ def segment_hits_distance(p, q, center, radius):
     return bool(segment_point_distance(p, q, center) <= radius)
 
 
-def _links(arm, alpha, beta):
-    elbow, tip = arm.forward(alpha, beta)
-    return np.array(arm.base, dtype=float), elbow, tip
-
-
-def arm_collides_link2(arm, workspace, alpha, beta):
-    _, elbow, tip = _links(arm, alpha, beta)
-    return bool(workspace.segment_collides(elbow, tip))
-
-
-def arm_collides_link1(arm, workspace, alpha, beta):
-    base, elbow, _ = _links(arm, alpha, beta)
-    return bool(workspace.segment_collides(base, elbow))
-
-
 def arm_collides_no_walls(arm, workspace, alpha, beta):
-    base, elbow, tip = _links(arm, alpha, beta)
+    base, elbow, tip = links(arm, alpha, beta)
     return any(
         bool(ob.segment_hits(base, elbow) or ob.segment_hits(elbow, tip))
         for ob in workspace.obstacles
@@ -67,31 +58,17 @@ def arm_collides_no_walls(arm, workspace, alpha, beta):
 
 
 def arm_collides_walls_only(arm, workspace, alpha, beta):
-    return bool(Workspace(workspace.bounds).segment_collides(*_links(arm, alpha, beta)[1:])) or (
-        bool(Workspace(workspace.bounds).segment_collides(*_links(arm, alpha, beta)[:2]))
+    return bool(Workspace(workspace.bounds).segment_collides(*links(arm, alpha, beta)[1:])) or (
+        bool(Workspace(workspace.bounds).segment_collides(*links(arm, alpha, beta)[:2]))
     )
 
 
-def arm_collides_library(arm, workspace, alpha, beta):
-    return bool(collides(arm, workspace, alpha, beta))
-
-
-def _grid(arm, workspace, resolution_deg, test, n_extra=0):
-    n = round(360 / resolution_deg) + n_extra
-    ang = np.radians(np.arange(n) * resolution_deg)
-    return np.array([[test(arm, workspace, a, b) for b in ang] for a in ang])
-
-
 def coarse_cspace_transposed(arm, workspace, resolution_deg):
-    return _grid(arm, workspace, resolution_deg, MODELS["arm_collides"]).T
+    return grid_of(arm, workspace, resolution_deg, MODELS["arm_collides"]).T
 
 
 def coarse_cspace_endpoint(arm, workspace, resolution_deg):  # 0..360 deg inclusive
-    return _grid(arm, workspace, resolution_deg, MODELS["arm_collides"], n_extra=1)
-
-
-def coarse_cspace_link2(arm, workspace, resolution_deg):
-    return _grid(arm, workspace, resolution_deg, arm_collides_link2)
+    return grid_of(arm, workspace, resolution_deg, MODELS["arm_collides"], n_extra=1)
 
 
 def coarse_cspace_degrees(arm, workspace, resolution_deg):  # i * d in degrees, not radians
@@ -117,7 +94,7 @@ def coarse_cspace_vectorised_library(arm, workspace, resolution_deg):
 
 
 def coarse_cspace_no_return(arm, workspace, resolution_deg):
-    _grid(arm, workspace, resolution_deg, MODELS["arm_collides"])
+    grid_of(arm, workspace, resolution_deg, MODELS["arm_collides"])
 
 
 # name -> [(wrong answer, words its message must contain), ...]

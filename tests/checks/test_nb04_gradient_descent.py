@@ -10,6 +10,7 @@ from helpers import (
     MODELS,
     assert_catalogue_covers,
     assert_fails_naming_its_slip,
+    descent_step_raw,
 )
 
 from course_lib import checks
@@ -23,10 +24,6 @@ def descent_step_worked_loop(q, force, step):  # the notebook's worked loop, pas
 
 def descent_step_nan_at_zero(q, force, step):
     return q + step * force / np.linalg.norm(force, axis=-1, keepdims=True)
-
-
-def descent_step_raw(q, force, step):
-    return q + step * force
 
 
 def descent_step_against(q, force, step):

@@ -10,8 +10,10 @@ import numpy as np
 import pytest
 from helpers import (
     MODELS,
+    arm_collides_link1,
     assert_catalogue_covers,
     assert_fails_naming_its_slip,
+    forward_plus,
 )
 
 from course_lib import checks, scenarios
@@ -22,35 +24,6 @@ from course_lib.kinematics import Arm
 from course_lib.wavefront import wavefront_path
 
 TWO_PI = 2 * np.pi
-
-
-def _rows(x, y):
-    return np.stack([x, y], axis=-1)
-
-
-def _forward(arm, alpha, beta, *, sign=-1, base=True, l2x=None, l2y=None, conv=None):
-    if conv:
-        alpha, beta = conv(alpha), conv(beta)
-    xb, yb = arm.base if base else (0.0, 0.0)
-    l2x = arm.l2 if l2x is None else l2x
-    l2y = arm.l2 if l2y is None else l2y
-    ex, ey = xb + arm.l1 * np.cos(alpha), yb + arm.l1 * np.sin(alpha)
-    ab = alpha + sign * beta
-    return _rows(ex, ey), _rows(ex + l2x * np.cos(ab), ey + l2y * np.sin(ab))
-
-
-def forward_plus(arm, alpha, beta):
-    return _forward(arm, alpha, beta, sign=1)
-
-
-def _links(arm, alpha, beta):
-    elbow, tip = arm.forward(alpha, beta)
-    return np.array(arm.base, dtype=float), elbow, tip
-
-
-def arm_collides_link1(arm, workspace, alpha, beta):
-    base, elbow, _ = _links(arm, alpha, beta)
-    return bool(workspace.segment_collides(base, elbow))
 
 
 def _wrapped(path):
