@@ -355,6 +355,11 @@ VALID: dict[str, dict[str, Any]] = {
         "legend": True,
         "cmap": "viridis",
     },
+    "plotting.cspace:zoom_cspace": {
+        "paths": np.array([[0.5, 1.0], [1.5, 2.0]]),
+        "margin": 10.0,
+        "ticks": 30.0,
+    },
     "plotting.field:clip_potential": {
         "potential": lambda: np.arange(144.0).reshape(12, 12),
         "clip": 50.0,

@@ -574,3 +574,33 @@ def test_mark_configs_checks_every_point_and_the_size_before_drawing():
     with pytest.raises(ValueError, match="^size must be a finite number > 0"):
         P.mark_configs(ax=ax, start=[0.0, 0.0], size=np.inf)
     assert len(ax.lines) == 0  # nothing drawn by a refused call
+
+
+def test_zoom_cspace_is_a_square_round_every_point_inside_the_plot():
+    rng = np.random.default_rng(7)
+    ax = _ax()
+    for _ in range(200):
+        pts = [rng.uniform(0, 2 * np.pi, size=(rng.integers(1, 6), 2)) for _ in range(2)]
+        margin, ticks = float(rng.uniform(0, 120)), float(rng.choice([10, 30, 45]))
+        xlim, ylim = P.zoom_cspace(*pts, ax=ax, margin=margin, ticks=ticks)
+        deg = np.degrees(np.vstack(pts))
+        side = min(np.ptp(deg, axis=0).max() + 2 * margin, 360.0)
+        for k, (lo, hi) in enumerate((xlim, ylim)):
+            assert hi - lo == pytest.approx(side)  # square, of the stated side
+            assert 0.0 <= lo and hi <= 360.0 + 1e-9  # inside the plot
+            assert lo - 1e-9 <= deg[:, k].min() and deg[:, k].max() <= hi + 1e-9
+            mid = (deg[:, k].min() + deg[:, k].max()) / 2
+            if 0.0 < lo and hi < 360.0:  # not moved: centred on the points
+                assert (lo + hi) / 2 == pytest.approx(mid)
+        assert ax.get_xlim() == pytest.approx(xlim) and ax.get_ylim() == pytest.approx(ylim)
+        assert np.allclose(np.diff(ax.get_xticks()), ticks)
+    plt.close(ax.figure)
+
+
+def test_zoom_cspace_refuses_what_it_cannot_zoom_on():
+    with pytest.raises(TypeError, match="at least one path"):
+        P.zoom_cspace(ax=_ax())
+    with pytest.raises(ValueError, match="^margin must be"):
+        P.zoom_cspace([0.0, 0.0], ax=_ax(), margin=-1)
+    with pytest.raises(TypeError, match="^ax must be a matplotlib Axes"):
+        P.zoom_cspace([0.0, 0.0], ax=None)

@@ -48,6 +48,7 @@ from .cspace import (
     draw_wavefront,
     mark_configs,
     wavefront_layers,
+    zoom_cspace,
 )
 from .field import clip_potential, draw_field
 from .paths import (
@@ -85,6 +86,7 @@ __all__ = [
     "draw_basin_map",
     "BASIN_COLORS",
     "draw_wavefront",
+    "zoom_cspace",
     "wavefront_layers",
     "draw_path",
     "path_deg_for_plot",

@@ -11,7 +11,7 @@ from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from numpy.typing import ArrayLike, NDArray
 
-from .._validate import configuration, finite_array, function, number
+from .._validate import configuration, configurations, finite_array, function, number
 from ..cspace import CSpace
 from ._style import (
     BASIN_COLORS,
@@ -40,6 +40,7 @@ __all__ = [
     "draw_basin_map",
     "wavefront_layers",
     "draw_wavefront",
+    "zoom_cspace",
 ]
 
 
@@ -400,3 +401,61 @@ def mark_configs(
         (m,) = ax.plot(*d, *z, ls="none", mec="w", mew=1.2, label=name, zorder=10, **kw)
         drawn.append(m)
     return drawn
+
+
+def zoom_cspace(
+    *paths: ArrayLike, ax: Axes, margin: float = 30.0, ticks: float = 30.0
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Zoom a C-space plot in on configurations: a square window round them, inside the plot.
+
+    The window is centred on the configurations (all of ``paths`` together, in degrees as
+    given) and its side is their larger extent plus ``margin`` degrees on either side; it is
+    then moved, not shrunk, to lie inside ``[0, 360]`` (a side over 360 degrees becomes the
+    whole plot). Ticks are set every ``ticks`` degrees first, because setting ticks resets
+    the limits.
+
+    Parameters
+    ----------
+    *paths : array_like, shape (..., 2)
+        Configurations in radians: paths, or single configurations.
+    ax : matplotlib Axes
+        A C-space plot (:func:`draw_cspace`).
+    margin : float
+        Degrees left round the configurations on each side of the square (``>= 0``).
+    ticks : float
+        Degrees between ticks on both axes (``> 0``).
+
+    Returns
+    -------
+    (xlim, ylim) : tuple of (float, float)
+        The limits set, in degrees.
+
+    Examples
+    --------
+    >>> fig, ax = plt.subplots()
+    >>> path = np.radians([[100.0, 40.0], [140.0, 60.0]])
+    >>> zoom_cspace(path, ax=ax, margin=10, ticks=10)
+    ((90.0, 150.0), (20.0, 80.0))
+    >>> zoom_cspace(np.radians([350.0, 5.0]), ax=ax, margin=20)  # moved inside [0, 360]
+    ((320.0, 360.0), (0.0, 40.0))
+    >>> plt.close(fig)
+    """
+    if not isinstance(ax, Axes):
+        raise TypeError(f"ax must be a matplotlib Axes, got {type(ax).__name__}")
+    if not paths:
+        raise TypeError("zoom_cspace needs at least one path or configuration to zoom in on")
+    margin = number("margin", margin, low=0.0)
+    ticks = number("ticks", ticks, low=0.0, strict=True)
+    points = [configurations(f"paths[{k}]", p).reshape(-1, 2) for k, p in enumerate(paths)]
+    drawn = np.degrees(np.vstack(points))
+    if len(drawn) == 0:
+        raise ValueError("paths hold no configuration to zoom in on")
+    mid = (drawn.min(axis=0) + drawn.max(axis=0)) / 2
+    half = min(float(np.ptp(drawn, axis=0).max()) / 2 + margin, 180.0)
+    lo = np.clip(mid - half, 0.0, 360.0 - 2 * half)
+    hi = lo + 2 * half
+    marks = np.arange(0.0, 360.0 + ticks / 2, ticks)
+    ax.set(xticks=marks, yticks=marks)  # first: setting ticks resets the limits
+    xlim, ylim = (float(lo[0]), float(hi[0])), (float(lo[1]), float(hi[1]))
+    ax.set(xlim=xlim, ylim=ylim)
+    return xlim, ylim
