@@ -142,8 +142,18 @@ EXPLORERS = [
     ("wavefront", "widgets.wavefront_explorer()", "goal x", "wave-front (06): goal x"),
     ("roadmap_k", "widgets.roadmap_explorer()", "neighbours k", "roadmap (08): k"),
     ("roadmap_samples", "widgets.roadmap_explorer()", "samples", "roadmap (08): samples"),
-    ("roadmap_radius", "widgets.roadmap_explorer()", "radius (deg)", "roadmap (08): radius"),
+    (
+        "roadmap_radius",
+        "widgets.roadmap_explorer(radius_deg=20)",
+        "radius (deg)",
+        "roadmap (08): radius",
+    ),
 ]
+
+#: sliders walked to and fro between two values instead of from end to end: above 45 degrees
+#: a radius step changes no edge of the default roadmap (its 10 neighbours are nearer), so
+#: the figure would not change and no paint could be timed
+BOUNCE = {"radius (deg)": (20, 40)}
 
 # In the page: watch cell ``index``, timing each key press made while it is the active cell
 # (``window.__benchActive``) to the next figure painted in it.
@@ -236,13 +246,12 @@ def _handle(page, index: int, description: str):
     return slider.nth(k).locator(".noUi-handle").element_handle()
 
 
-def _press(page, index: int, handle) -> bool:
+def _press(page, index: int, handle, description: str = "") -> bool:
     """One change of the slider ``handle`` in cell ``index``; False if no figure came."""
     page.evaluate("(i) => { window.__benchActive = i; }", index)
     handle.focus()
-    at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
     n = page.evaluate("(i) => window.__benches[i].times.length", index)
-    page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+    page.keyboard.press(_direction(handle, description))
     # wait inside the page (no round trip to it every few ms: the waiting must not load
     # the two cores that the kernel, the server and the browser share)
     ok = page.evaluate(_WAIT_JS, [index, n, 15000])
@@ -250,6 +259,22 @@ def _press(page, index: int, handle) -> bool:
         page.evaluate("(i) => { window.__benches[i].t0 = null; }", index)
     page.wait_for_timeout(60)  # let the kernel finish the change before the next
     return ok
+
+
+_LEFT: set[str] = set()  # the bouncing sliders now walking down
+
+
+def _direction(handle, description: str) -> str:
+    """The key that changes the slider ``handle``: right, but left at its maximum, and for
+    a slider of :data:`BOUNCE` to and fro between its two values."""
+    value = float(handle.get_attribute("aria-valuenow"))
+    low, high = BOUNCE.get(description, (float(handle.get_attribute("aria-valuemin")),
+                                   float(handle.get_attribute("aria-valuemax"))))  # fmt: skip
+    if value >= high:
+        _LEFT.add(description)
+    elif value <= low:
+        _LEFT.discard(description)
+    return "ArrowLeft" if description in _LEFT else "ArrowRight"
 
 
 def _measure(
@@ -260,15 +285,15 @@ def _measure(
     measured under the same conditions); each given as ``(cell index, slider description)``.
     The explorer's paint times (s), how many of its changes brought no figure, and the
     floor's paint times."""
-    cells = [(i, _handle(page, i, description)) for i, description in (floor, explorer)]
-    for i, handle in cells:
+    cells = [(i, d, _handle(page, i, d)) for i, d in (floor, explorer)]
+    for i, _, handle in cells:
         handle.scroll_into_view_if_needed()
         if not page.evaluate(_WATCH_JS, [i]):
             raise RuntimeError(f"cell {i}: no figure to watch")
     missed = 0
     for _ in range(changes):
-        for i, handle in cells:
-            if not _press(page, i, handle) and i == explorer[0]:
+        for i, description, handle in cells:
+            if not _press(page, i, handle, description) and i == explorer[0]:
                 missed += 1
     times = page.evaluate("() => Object.fromEntries(Object.entries(window.__benches)"
                           ".map(([k, r]) => [k, r.times]))")  # fmt: skip

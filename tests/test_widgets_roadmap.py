@@ -165,7 +165,17 @@ def test_the_browser_benchmark_times_real_sliders_of_every_explorer():
         sys.path.pop(0)
     rows = {name: (build, description) for name, build, description, _ in bench.EXPLORERS[1:]}
     for name in ("roadmap_k", "roadmap_samples", "roadmap_radius"):
-        assert rows[name][0] == "widgets.roadmap_explorer()", name
+        assert rows[name][0].startswith("widgets.roadmap_explorer("), name
+    # a slider walked to and fro changes the roadmap at every step of the walk, so every
+    # change paints a new figure and is timed
+    w = eval(rows["roadmap_radius"][0], {"widgets": widgets})
+    low, high = bench.BOUNCE["radius (deg)"]
+    assert w.controls["radius_deg"].value == low
+    edges = [len(w.roadmap.edges)]
+    for value in range(low + 5, high + 1, 5):
+        w.controls["radius_deg"].value = value
+        edges.append(len(w.roadmap.edges))
+    assert all(a < b for a, b in zip(edges, edges[1:])), edges
     for name, (build, description) in rows.items():
         w = eval(build, {"widgets": widgets})
         labels = [c.description for c in w.controls.values() if hasattr(c, "step")]
