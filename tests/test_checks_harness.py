@@ -860,7 +860,10 @@ def test_time_limit_stops_the_block_and_puts_the_alarm_back():
         with pytest.raises(Late):
             with time_limit(0.05, Late):
                 while time.monotonic() - began < 5:
-                    pass
+                    # a call in the loop: on Python 3.13 an exception a signal handler raises
+                    # while a tight loop's condition is evaluated can escape every try and
+                    # with round it (python/cpython#130279; about half the runs here)
+                    time.sleep(0.001)
         assert time.monotonic() - began < 2
         assert signal.getsignal(signal.SIGALRM) is before
         assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
