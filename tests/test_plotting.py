@@ -602,5 +602,5 @@ def test_zoom_cspace_refuses_what_it_cannot_zoom_on():
         P.zoom_cspace(ax=_ax())
     with pytest.raises(ValueError, match="^margin must be"):
         P.zoom_cspace([0.0, 0.0], ax=_ax(), margin=-1)
-    with pytest.raises(TypeError, match="^ax must be a matplotlib Axes"):
+    with pytest.raises(TypeError, match="^ax must be an Axes"):
         P.zoom_cspace([0.0, 0.0], ax=None)

@@ -440,8 +440,7 @@ def zoom_cspace(
     ((320.0, 360.0), (0.0, 40.0))
     >>> plt.close(fig)
     """
-    if not isinstance(ax, Axes):
-        raise TypeError(f"ax must be a matplotlib Axes, got {type(ax).__name__}")
+    ax = _need("ax", ax, Axes)
     if not paths:
         raise TypeError("zoom_cspace needs at least one path or configuration to zoom in on")
     margin = number("margin", margin, low=0.0)
