@@ -558,7 +558,9 @@ def scratch_notebook(
             server.shutdown_kernels(rel_path)
 
 
-def _wait_for(page, predicate, timeout: float):
+def until(page, predicate, timeout: float = REDRAW_TIMEOUT):
+    """``predicate()``'s first true value within ``timeout`` seconds, else its last value
+    (tried every 100 ms)."""
     deadline = time.monotonic() + timeout
     while True:
         value = predicate()
@@ -622,7 +624,7 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
     def figure():
         return cell.evaluate(_FIGURE_JS)
 
-    shown = _wait_for(page, figure, REDRAW_TIMEOUT)
+    shown = until(page, figure, REDRAW_TIMEOUT)
     if not shown:
         report.problems.append(f"{label}: the explorer shows no figure (no img or canvas)")
         return
@@ -653,13 +655,13 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
             page.mouse.move(x + (-30 if at_max else 30), y, steps=15)
             page.wait_for_timeout(100)
             page.mouse.up()
-            after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT / 3)
+            after = until(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT / 3)
             if after:
                 break
     else:
         handle.focus()
         page.keyboard.press(key)
-        after = _wait_for(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT)
+        after = until(page, lambda: (v := value()) != before and v, REDRAW_TIMEOUT)
     if not after:
         seen = f" (under the pointer: {', '.join(hits)})" if mouse else ""
         report.problems.append(f"{label}: {key} on its slider did not change the readout{seen}")
@@ -667,7 +669,7 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
     report.sliders_moved.append(f"{label}: {before} -> {after}")
     # stop waiting early when the callback raised: its traceback is reported afterwards
     raised = cell.locator(_STDERR)
-    redrawn = _wait_for(
+    redrawn = until(
         page, lambda: raised.count() or ((f := figure()) and f != shown), REDRAW_TIMEOUT
     )
     if not redrawn:
@@ -717,7 +719,7 @@ def _check(page, server, rel_path, shot, nb, report) -> NotebookReport:
     report.timings["run_all"] = time.monotonic() - t1
     if report.explorer:
         # widget views render after the kernel's reply: give them a bounded moment
-        _wait_for(page, lambda: page.locator(".jp-Cell-outputArea .noUi-handle").count(), 10)
+        until(page, lambda: page.locator(".jp-Cell-outputArea .noUi-handle").count(), 10)
         cells = page.evaluate(_CELLS_JS)
     report.problems += output_problems(nb, cells)
     if shot is not None:

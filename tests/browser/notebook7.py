@@ -19,10 +19,10 @@ from browser_harness import (
     _ran,
     _record,
     _source,
-    _wait_for,
     has_explorer,
     move_sliders,
     output_problems,
+    until,
 )
 
 # Notebook 7 has no status bar: the kernel's state comes from the notebook's session
@@ -89,7 +89,7 @@ def check_notebook7(page, server: LabServer, rel_path: str) -> NotebookReport:
             arg=[len(nb["cells"])],
             timeout=KERNEL_TIMEOUT * 1000,
         )
-        if not _wait_for(page, lambda: _nb7_idle(page), KERNEL_TIMEOUT):
+        if not until(page, lambda: _nb7_idle(page), KERNEL_TIMEOUT):
             raise AssertionError(f"kernel not idle: {page.evaluate(_NB7_KERNEL_JS)}")
         report.timings["open"] = time.monotonic() - t0
         t1 = time.monotonic()
@@ -105,12 +105,12 @@ def check_notebook7(page, server: LabServer, rel_path: str) -> NotebookReport:
             running = any(c["prompt"] == "[*]:" for c in cells)
             return cells if (done or errored) and not running and _nb7_idle(page) else None
 
-        cells = _wait_for(page, finished, RUN_TIMEOUT)
+        cells = until(page, finished, RUN_TIMEOUT)
         if not cells:
             raise AssertionError(f"Run All did not finish in {RUN_TIMEOUT:.0f} s")
         report.timings["run_all"] = time.monotonic() - t1
         if report.explorer:
-            _wait_for(page, lambda: page.locator(".jp-Cell-outputArea .noUi-handle").count(), 10)
+            until(page, lambda: page.locator(".jp-Cell-outputArea .noUi-handle").count(), 10)
             cells = page.evaluate(_NB7_CELLS_JS)
         report.problems += output_problems(nb, cells)
         if report.explorer and not report.problems:

@@ -10,7 +10,6 @@ point from the figure's transforms, scaled to the image as the page shows it.
 from __future__ import annotations
 
 import re
-import time
 
 import browser_harness as bh
 import matplotlib
@@ -100,15 +99,6 @@ def _page_xy(page, index: int, ax, x: float, y: float) -> tuple[float, float]:
     return box["x"] + px * box["width"] / natural[0], box["y"] + py * box["height"] / natural[1]
 
 
-def _until(page, predicate, timeout: float = bh.REDRAW_TIMEOUT):
-    deadline = time.monotonic() + timeout
-    while True:
-        value = predicate()
-        if value or time.monotonic() > deadline:
-            return value
-        page.wait_for_timeout(50)
-
-
 def _pose(text: str) -> tuple[float, float]:
     m = re.search(r"the pose \((\d+), (\d+)\) deg", text)
     assert m, text
@@ -128,7 +118,7 @@ def test_click_in_the_cspace_gives_that_pose(opened):
     for target in ((120.0, 45.0), (250.0, 300.0)):
         before = _status(page, CSPACE)
         page.mouse.click(*_page_xy(page, CSPACE, ref.ax_cs, *target))
-        assert _until(page, lambda b=before: _status(page, CSPACE) != b), before
+        assert bh.until(page, lambda b=before: _status(page, CSPACE) != b), before
         text = _status(page, CSPACE)
         got = _pose(text)
         assert abs(got[0] - target[0]) <= step and abs(got[1] - target[1]) <= step, text
@@ -150,10 +140,10 @@ def test_dragging_the_obstacle_changes_the_cspace(opened):
         page.mouse.move(*_page_xy(page, CSPACE, ref.ax_ws, cx + 2 * k, cy - k))
         page.wait_for_timeout(30)
     page.mouse.up()
-    moved = _until(page, lambda: abs(_readout(page, CSPACE, "obstacle x") - (cx + 20)) <= 1)
+    moved = bh.until(page, lambda: abs(_readout(page, CSPACE, "obstacle x") - (cx + 20)) <= 1)
     assert moved, _readout(page, CSPACE, "obstacle x")
     assert abs(_readout(page, CSPACE, "obstacle y") - (cy - 10)) <= 1
-    assert _until(page, lambda: _occupied(_status(page, CSPACE)) != _occupied(text0))
+    assert bh.until(page, lambda: _occupied(_status(page, CSPACE)) != _occupied(text0))
     assert _figure(page, CSPACE) != fig0
     # the readback names the moved disc
     ref.set_values(obstacle_x=_readout(page, CSPACE, "obstacle x"))
@@ -167,22 +157,22 @@ def test_start_and_goal_by_clicks_replan(opened, index):
     # the start: a click in the workspace
     fig0, text0 = _figure(page, index), _status(page, index)
     page.mouse.click(*_page_xy(page, index, ref.ax_ws, 25.0, 65.0))
-    assert _until(page, lambda: abs(_readout(page, index, "start x") - 25.0) <= 1.0)
+    assert bh.until(page, lambda: abs(_readout(page, index, "start x") - 25.0) <= 1.0)
     assert abs(_readout(page, index, "start y") - 65.0) <= 1.0
-    assert _until(page, lambda: _figure(page, index) != fig0)
+    assert bh.until(page, lambda: _figure(page, index) != fig0)
     # the goal: choose "goal", then a click at a free configuration in the C-space
     _cell(page, index).locator("button.widget-toggle-button", has_text=re.compile("^goal$")).click()
     free = np.argwhere(~ref.cs.occupied)
     i, j = free[len(free) // 2]
     q = np.degrees([ref.cs.alphas[i], ref.cs.betas[j]])
     gx0 = _readout(page, index, "goal x")
-    fig1 = _until(page, lambda: _figure(page, index))
+    fig1 = bh.until(page, lambda: _figure(page, index))
     page.mouse.click(*_page_xy(page, index, ref.ax_cs, *q))
-    assert _until(page, lambda: _readout(page, index, "goal x") != gx0)
+    assert bh.until(page, lambda: _readout(page, index, "goal x") != gx0)
     _, tip = SC.arm.forward(*np.radians(q))
     assert abs(_readout(page, index, "goal x") - tip[0]) <= 2.0
     assert abs(_readout(page, index, "goal y") - tip[1]) <= 2.0
-    assert _until(page, lambda: _figure(page, index) != fig1)
+    assert bh.until(page, lambda: _figure(page, index) != fig1)
     text = _status(page, index)
     assert text != text0 or _figure(page, index) != fig0
     assert text.startswith(("descent:", "wave-front:", "The ")), text  # a plan or a sentence
@@ -207,7 +197,7 @@ def test_a_dragged_slider_redraws_before_release(opened):
         for k in range(1, 9):
             page.mouse.move(x0 + k * track["width"] / 40, y0)
             page.wait_for_timeout(40)
-        redrawn = _until(
+        redrawn = bh.until(
             page,
             lambda: (
                 _figure(page, CSPACE) != fig0
@@ -229,7 +219,7 @@ def test_a_dragged_slider_redraws_before_release(opened):
         obstacle_y=_readout(page, CSPACE, "obstacle y"),
         radius=final,
     )
-    shown = _until(page, lambda: _status(page, CSPACE))
+    shown = bh.until(page, lambda: _status(page, CSPACE))
     assert _occupied(shown) == pytest.approx(_occupied(ref.message), abs=0.3), shown
 
 

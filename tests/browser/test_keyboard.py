@@ -82,15 +82,6 @@ def _readout(slider) -> str:
     return slider.locator(".widget-readout").inner_text().strip()
 
 
-def _until(page, predicate, timeout: float = bh.REDRAW_TIMEOUT):
-    deadline = time.monotonic() + timeout
-    while True:
-        value = predicate()
-        if value or time.monotonic() > deadline:
-            return value
-        page.wait_for_timeout(50)
-
-
 def _focused_is(handle) -> bool:
     return handle.evaluate("e => document.activeElement === e")
 
@@ -109,16 +100,16 @@ def test_arrow_right_on_a_focused_slider_changes_figure_and_status(
     handle = slider.locator(".noUi-handle")
     handle.scroll_into_view_if_needed()
     assert handle.get_attribute("tabindex") == "0", "the slider is not in the Tab order"
-    figure0 = _until(page, lambda: cell.evaluate(bh._FIGURE_JS))
+    figure0 = bh.until(page, lambda: cell.evaluate(bh._FIGURE_JS))
     status0 = _status(cell)
     assert status0.startswith(opening), status0
     value0 = _readout(slider)
     handle.focus()
     assert _focused_is(handle)
     page.keyboard.press("ArrowRight")
-    moved = _until(page, lambda: _readout(slider) != value0)
+    moved = bh.until(page, lambda: _readout(slider) != value0)
     assert moved, f"ArrowRight did not move {description!r} (still {value0})"
-    redrawn = _until(
+    redrawn = bh.until(
         page, lambda: cell.evaluate(bh._FIGURE_JS) != figure0 and _status(cell) != status0
     )
     status = _status(cell)
@@ -136,7 +127,7 @@ def test_enter_on_the_tip_button_moves_the_tip_to_the_target(page):
     status0 = _status(cell)
     button.focus()
     page.keyboard.press("Enter")
-    assert _until(page, lambda: _status(cell) != status0), status0
+    assert bh.until(page, lambda: _status(cell) != status0), status0
     status = _status(cell)
     # the arm explorer's default target (60, 40) is within reach: the tip is put there, to
     # within what the pose sliders' 1-degree steps allow once the page echoes their values
