@@ -88,15 +88,33 @@ def _figure(page, index: int) -> str:
     return _cell(page, index).evaluate(bh._FIGURE_JS)
 
 
-def _page_xy(page, index: int, ax, x: float, y: float) -> tuple[float, float]:
-    """Where in the page the data point ``(x, y)`` of ``ax`` is drawn."""
+def _to_page(page, index: int, ax):
+    """The map from a data point of ``ax`` to where in the page it is drawn.
+
+    The figure is an image that the explorer replaces on every change; while a new frame is
+    decoding, the browser may report its size as 0 x 0, so the size is read once it is known
+    (the layout does not change while a figure is dragged or clicked, so one map serves a
+    whole drag)."""
     img = _cell(page, index).locator("img.widget-image")
     img.scroll_into_view_if_needed()
+    size = list(ax.figure.canvas.get_width_height())
+    natural = bh.until(
+        page,
+        lambda: (n := img.evaluate("e => [e.naturalWidth, e.naturalHeight]")) == size and n,
+    )
+    assert natural == size, f"the figure's image is {natural}, the figure {size}"
     box = img.bounding_box()
-    natural = img.evaluate("e => [e.naturalWidth, e.naturalHeight]")
-    assert natural == list(ax.figure.canvas.get_width_height()), natural
-    px, py = widgets.data_to_pixel(ax, x, y)
-    return box["x"] + px * box["width"] / natural[0], box["y"] + py * box["height"] / natural[1]
+
+    def to_page(x: float, y: float) -> tuple[float, float]:
+        px, py = widgets.data_to_pixel(ax, x, y)
+        return box["x"] + px * box["width"] / size[0], box["y"] + py * box["height"] / size[1]
+
+    return to_page
+
+
+def _page_xy(page, index: int, ax, x: float, y: float) -> tuple[float, float]:
+    """Where in the page the data point ``(x, y)`` of ``ax`` is drawn."""
+    return _to_page(page, index, ax)(x, y)
 
 
 def _pose(text: str) -> tuple[float, float]:
@@ -134,10 +152,11 @@ def test_dragging_the_obstacle_changes_the_cspace(opened):
     (disc,) = SC.workspace.obstacles
     cx, cy = disc.center
     text0, fig0 = _status(page, CSPACE), _figure(page, CSPACE)
-    page.mouse.move(*_page_xy(page, CSPACE, ref.ax_ws, cx, cy))
+    to_page = _to_page(page, CSPACE, ref.ax_ws)
+    page.mouse.move(*to_page(cx, cy))
     page.mouse.down()
     for k in range(1, 11):
-        page.mouse.move(*_page_xy(page, CSPACE, ref.ax_ws, cx + 2 * k, cy - k))
+        page.mouse.move(*to_page(cx + 2 * k, cy - k))
         page.wait_for_timeout(30)
     page.mouse.up()
     moved = bh.until(page, lambda: abs(_readout(page, CSPACE, "obstacle x") - (cx + 20)) <= 1)
