@@ -569,6 +569,13 @@ def until(page, predicate, timeout: float = REDRAW_TIMEOUT):
         page.wait_for_timeout(100)
 
 
+def figure(page, cell, timeout: float = REDRAW_TIMEOUT) -> str | None:
+    """The hash of ``cell``'s figure (``_FIGURE_JS``) once every image in it is decoded,
+    or None after ``timeout`` seconds: between two frames an explorer's image may read as
+    not loaded, and a hash taken then would compare unequal to everything."""
+    return until(page, lambda: cell.evaluate(_FIGURE_JS), timeout)
+
+
 def move_sliders(page, nb: dict, report: NotebookReport, *, mouse: bool = False) -> None:
     """In each cell whose output holds a slider, move its first slider one step from the
     keyboard (or, with ``mouse=True``, drag it a little) and require that both its readout
@@ -621,10 +628,7 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
             return readout.first.inner_text().strip()
         return handle.get_attribute("aria-valuetext") or handle.get_attribute("aria-valuenow")
 
-    def figure():
-        return cell.evaluate(_FIGURE_JS)
-
-    shown = until(page, figure, REDRAW_TIMEOUT)
+    shown = figure(page, cell)
     if not shown:
         report.problems.append(f"{label}: the explorer shows no figure (no img or canvas)")
         return
@@ -669,9 +673,7 @@ def _move_slider(page, cell, handle, label: str, report: NotebookReport, mouse=F
     report.sliders_moved.append(f"{label}: {before} -> {after}")
     # stop waiting early when the callback raised: its traceback is reported afterwards
     raised = cell.locator(_STDERR)
-    redrawn = until(
-        page, lambda: raised.count() or ((f := figure()) and f != shown), REDRAW_TIMEOUT
-    )
+    redrawn = until(page, lambda: raised.count() or figure(page, cell) != shown, REDRAW_TIMEOUT)
     if not redrawn:
         report.problems.append(
             f"{label}: the slider moved ({before} -> {after}) but the figure was not "

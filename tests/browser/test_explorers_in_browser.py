@@ -84,8 +84,8 @@ def _readout(page, index: int, description: str) -> float:
     raise AssertionError(f"no slider {description!r} in cell {index}")
 
 
-def _figure(page, index: int) -> str:
-    return _cell(page, index).evaluate(bh._FIGURE_JS)
+def _figure(page, index: int) -> str | None:
+    return bh.figure(page, _cell(page, index))
 
 
 def _to_page(page, index: int, ax):
@@ -163,7 +163,7 @@ def test_dragging_the_obstacle_changes_the_cspace(opened):
     assert moved, _readout(page, CSPACE, "obstacle x")
     assert abs(_readout(page, CSPACE, "obstacle y") - (cy - 10)) <= 1
     assert bh.until(page, lambda: _occupied(_status(page, CSPACE)) != _occupied(text0))
-    assert _figure(page, CSPACE) != fig0
+    assert bh.until(page, lambda: _figure(page, CSPACE) != fig0)
     # the readback names the moved disc
     ref.set_values(obstacle_x=_readout(page, CSPACE, "obstacle x"))
     assert not re.search(r"error", _status(page, CSPACE), re.I)
@@ -185,7 +185,7 @@ def test_start_and_goal_by_clicks_replan(opened, index):
     i, j = free[len(free) // 2]
     q = np.degrees([ref.cs.alphas[i], ref.cs.betas[j]])
     gx0 = _readout(page, index, "goal x")
-    fig1 = bh.until(page, lambda: _figure(page, index))
+    fig1 = _figure(page, index)
     page.mouse.click(*_page_xy(page, index, ref.ax_cs, *q))
     assert bh.until(page, lambda: _readout(page, index, "goal x") != gx0)
     _, tip = SC.arm.forward(*np.radians(q))

@@ -100,7 +100,7 @@ def test_arrow_right_on_a_focused_slider_changes_figure_and_status(
     handle = slider.locator(".noUi-handle")
     handle.scroll_into_view_if_needed()
     assert handle.get_attribute("tabindex") == "0", "the slider is not in the Tab order"
-    figure0 = bh.until(page, lambda: cell.evaluate(bh._FIGURE_JS))
+    figure0 = bh.figure(page, cell)
     status0 = _status(cell)
     assert status0.startswith(opening), status0
     value0 = _readout(slider)
@@ -109,9 +109,7 @@ def test_arrow_right_on_a_focused_slider_changes_figure_and_status(
     page.keyboard.press("ArrowRight")
     moved = bh.until(page, lambda: _readout(slider) != value0)
     assert moved, f"ArrowRight did not move {description!r} (still {value0})"
-    redrawn = bh.until(
-        page, lambda: cell.evaluate(bh._FIGURE_JS) != figure0 and _status(cell) != status0
-    )
+    redrawn = bh.until(page, lambda: bh.figure(page, cell) != figure0 and _status(cell) != status0)
     status = _status(cell)
     assert redrawn, f"figure or status unchanged after ArrowRight: {status!r}"
     assert status.startswith(opening) and "Unexpected" not in status, status
@@ -123,7 +121,7 @@ def test_enter_on_the_tip_button_moves_the_tip_to_the_target(page):
     cell = _cell(page, 1)
     button = cell.locator("button", has_text="move the tip to the target")
     assert button.count() == 1
-    figure0 = cell.evaluate(bh._FIGURE_JS)
+    figure0 = bh.figure(page, cell)
     status0 = _status(cell)
     button.focus()
     page.keyboard.press("Enter")
@@ -135,7 +133,7 @@ def test_enter_on_the_tip_button_moves_the_tip_to_the_target(page):
     found = re.search(r"the tip is at \((-?[\d.]+), (-?[\d.]+)\)", status)
     assert found, status
     assert math.dist((float(found[1]), float(found[2])), (60.0, 40.0)) <= 1.0, status
-    assert cell.evaluate(bh._FIGURE_JS) != figure0
+    assert bh.until(page, lambda: bh.figure(page, cell) != figure0)
 
 
 # every label of the explorers, as laid out: cut if its text is wider than its box
