@@ -669,6 +669,50 @@ def test_stale_pointer_moves_are_dropped_but_the_release_is_drawn(monkeypatch):
     assert seen == [("down", 10), ("move", 20), ("move", 40), ("up", 35)]
 
 
+def test_a_release_while_the_page_decodes_a_frame_lands_where_the_pointer_is():
+    """While the browser decodes a new frame it reports the image's natural size as 0 x 0,
+    and ipyevents' pixel (scaled by that size) is (0, 0): the release of a drag is then
+    placed from the pointer's place in the image's box (here shown at half size)."""
+    w = widgets.cspace_explorer()
+    (disc,) = w.obstacles
+    cx, cy = disc.center
+    width, height = w.fig.canvas.get_width_height()
+
+    def event(kind, x, y, decoding=False):
+        px, py = widgets.data_to_pixel(w.ax_ws, x, y)
+        return {
+            "type": kind,
+            "dataX": 0 if decoding else round(px),
+            "dataY": 0 if decoding else round(py),
+            "relativeX": round(px / 2),
+            "relativeY": round(py / 2),
+            "boundingRectWidth": width / 2,
+            "boundingRectHeight": height / 2,
+        }
+
+    w._pointer(event("mousedown", cx, cy))
+    w._pointer(event("mousemove", cx + 4, cy - 2))
+    w._pointer(event("mouseup", cx + 20, cy - 10, decoding=True))
+    # half-size pixels are 2 image pixels: within two of them of the release point
+    tol = 2 * 2 / w.ax_ws.transData.get_matrix()[0, 0]
+    assert abs(w.value("obstacle_x") - (cx + 20)) <= tol, w.value("obstacle_x")
+    assert abs(w.value("obstacle_y") - (cy - 10)) <= tol, w.value("obstacle_y")
+
+
+def test_the_page_pixel_of_an_event():
+    """The data pixel as sent, but for the (0, 0) of a frame being decoded."""
+    from course_lib.widgets._base import _event_pixel
+
+    box = {"relativeX": 30, "relativeY": 10, "boundingRectWidth": 200, "boundingRectHeight": 100}
+    size = (400, 200)
+    assert _event_pixel({"dataX": 61, "dataY": 19, **box}, size) == (61.0, 19.0)
+    assert _event_pixel({"dataX": 0, "dataY": 0, **box}, size) == (60.0, 20.0)
+    # no box to go by: the corner, as sent (outside every axes)
+    assert _event_pixel({"dataX": 0, "dataY": 0}, size) == (0.0, 0.0)
+    assert _event_pixel({"dataX": 0, "dataY": 0, **box, "boundingRectWidth": 0}, size) == (0, 0)
+    assert _event_pixel({"dataY": 3}, size) is None
+
+
 def test_continuous_sliders_follow_a_drag():
     for build in BUILDERS:
         w = build()

@@ -238,6 +238,31 @@ def _hit(
     return None
 
 
+def _event_pixel(event: dict, size: tuple[int, int]) -> tuple[float, float] | None:
+    """The image pixel of a page event on an explorer's figure of ``size`` (width, height)
+    pixels, or None when the event has no usable position.
+
+    ipyevents scales the pointer by the image's natural size, which the browser reports as
+    0 x 0 while it decodes a new frame (and a drag brings a frame every few tens of ms): a
+    press, move or release then arrives as the pixel (0, 0), the figure's corner. For such an
+    event the pixel is taken from the pointer's place in the image's box instead, scaled by
+    the size of the frames the explorer sends (its image has no padding or border).
+    """
+    try:
+        px, py = float(event["dataX"]), float(event["dataY"])
+    except (KeyError, TypeError, ValueError):
+        return None
+    if px == 0 and py == 0:
+        try:
+            rx, ry = float(event["relativeX"]), float(event["relativeY"])
+            bw, bh = float(event["boundingRectWidth"]), float(event["boundingRectHeight"])
+        except (KeyError, TypeError, ValueError):
+            return px, py
+        if bw > 0 and bh > 0 and math.isfinite(rx) and math.isfinite(ry):
+            return rx * size[0] / bw, ry * size[1] / bh
+    return px, py
+
+
 def data_to_pixel(ax: Axes, x: float, y: float) -> tuple[float, float]:
     """The image pixel (from the top-left) of the data point ``(x, y)`` of ``ax``: the
     inverse of :func:`pixel_to_data`.
@@ -460,11 +485,9 @@ class Explorer(W.VBox):
             self._dragging = False
         if self._stale(event) and kind == "move":
             return  # latest wins: a newer move or the release is on its way
-        try:
-            px, py = float(event["dataX"]), float(event["dataY"])
-        except (KeyError, TypeError, ValueError):
-            return
-        self._press(kind, px, py)
+        pixel = _event_pixel(event, self.fig.canvas.get_width_height())
+        if pixel is not None:
+            self._press(kind, *pixel)
 
     def _stale(self, event: dict) -> bool:
         """Whether this event queued in the kernel behind others (from its page timestamp:
