@@ -85,6 +85,7 @@ def _readout(page, index: int, description: str) -> float:
 
 
 def _figure(page, index: int) -> str | None:
+    """The hash of a cell's figure once decoded (None if it never is)."""
     return bh.figure(page, _cell(page, index))
 
 
@@ -112,11 +113,6 @@ def _to_page(page, index: int, ax):
     return to_page
 
 
-def _page_xy(page, index: int, ax, x: float, y: float) -> tuple[float, float]:
-    """Where in the page the data point ``(x, y)`` of ``ax`` is drawn."""
-    return _to_page(page, index, ax)(x, y)
-
-
 def _pose(text: str) -> tuple[float, float]:
     m = re.search(r"the pose \((\d+), (\d+)\) deg", text)
     assert m, text
@@ -135,7 +131,7 @@ def test_click_in_the_cspace_gives_that_pose(opened):
     step = ref.cs.resolution_deg
     for target in ((120.0, 45.0), (250.0, 300.0)):
         before = _status(page, CSPACE)
-        page.mouse.click(*_page_xy(page, CSPACE, ref.ax_cs, *target))
+        page.mouse.click(*_to_page(page, CSPACE, ref.ax_cs)(*target))
         assert bh.until(page, lambda b=before: _status(page, CSPACE) != b), before
         text = _status(page, CSPACE)
         got = _pose(text)
@@ -152,6 +148,7 @@ def test_dragging_the_obstacle_changes_the_cspace(opened):
     (disc,) = SC.workspace.obstacles
     cx, cy = disc.center
     text0, fig0 = _status(page, CSPACE), _figure(page, CSPACE)
+    assert fig0, "the C-space explorer shows no figure"
     to_page = _to_page(page, CSPACE, ref.ax_ws)
     page.mouse.move(*to_page(cx, cy))
     page.mouse.down()
@@ -175,7 +172,8 @@ def test_start_and_goal_by_clicks_replan(opened, index):
     ref = (widgets.descent_explorer if index == DESCENT else widgets.wavefront_explorer)()
     # the start: a click in the workspace
     fig0, text0 = _figure(page, index), _status(page, index)
-    page.mouse.click(*_page_xy(page, index, ref.ax_ws, 25.0, 65.0))
+    assert fig0, "the explorer shows no figure"
+    page.mouse.click(*_to_page(page, index, ref.ax_ws)(25.0, 65.0))
     assert bh.until(page, lambda: abs(_readout(page, index, "start x") - 25.0) <= 1.0)
     assert abs(_readout(page, index, "start y") - 65.0) <= 1.0
     assert bh.until(page, lambda: _figure(page, index) != fig0)
@@ -186,7 +184,8 @@ def test_start_and_goal_by_clicks_replan(opened, index):
     q = np.degrees([ref.cs.alphas[i], ref.cs.betas[j]])
     gx0 = _readout(page, index, "goal x")
     fig1 = _figure(page, index)
-    page.mouse.click(*_page_xy(page, index, ref.ax_cs, *q))
+    assert fig1, "the explorer shows no figure after the start was set"
+    page.mouse.click(*_to_page(page, index, ref.ax_cs)(*q))
     assert bh.until(page, lambda: _readout(page, index, "goal x") != gx0)
     _, tip = SC.arm.forward(*np.radians(q))
     assert abs(_readout(page, index, "goal x") - tip[0]) <= 2.0
@@ -210,6 +209,7 @@ def test_a_dragged_slider_redraws_before_release(opened):
     track = slider.locator(".noUi-base").bounding_box()
     x0, y0 = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
     text0, fig0 = _status(page, CSPACE), _figure(page, CSPACE)
+    assert fig0, "the C-space explorer shows no figure"
     page.mouse.move(x0, y0)
     page.mouse.down()
     try:

@@ -101,6 +101,7 @@ def test_arrow_right_on_a_focused_slider_changes_figure_and_status(
     handle.scroll_into_view_if_needed()
     assert handle.get_attribute("tabindex") == "0", "the slider is not in the Tab order"
     figure0 = bh.figure(page, cell)
+    assert figure0, "the explorer shows no figure"
     status0 = _status(cell)
     assert status0.startswith(opening), status0
     value0 = _readout(slider)
@@ -122,6 +123,7 @@ def test_enter_on_the_tip_button_moves_the_tip_to_the_target(page):
     button = cell.locator("button", has_text="move the tip to the target")
     assert button.count() == 1
     figure0 = bh.figure(page, cell)
+    assert figure0, "the explorer shows no figure"
     status0 = _status(cell)
     button.focus()
     page.keyboard.press("Enter")
